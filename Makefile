@@ -1,0 +1,38 @@
+# auvtrack: `make reproduce` sets up .venv and runs the paper's experiment into results/;
+# `make test` runs the test suite in the same environment.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+OUT    ?= results
+
+.PHONY: setup reproduce run test test-fast bench clean clean-cache
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e ".[test]"
+	touch $(STAMP)
+
+setup: $(STAMP)
+
+reproduce: $(STAMP)
+	$(VENV)/bin/auvtrack reproduce --out $(OUT)
+
+run: $(STAMP)
+	$(VENV)/bin/auvtrack run --out $(OUT)/run
+
+test: $(STAMP)
+	$(PY) -m pytest -q
+
+test-fast: $(STAMP)
+	$(PY) -m pytest -q -m "not slow"
+
+bench: $(STAMP)
+	$(PY) benchmarks/bench_loop.py
+
+clean-cache:
+	rm -rf $${XDG_CACHE_HOME:-$$HOME/.cache}/auvtrack
+
+clean:
+	rm -rf $(VENV) $(OUT) build src/*.egg-info

@@ -1,0 +1,14 @@
+"""auvtrack: simulate, compare and tune trajectory-tracking controllers of marine vehicles."""
+
+from . import _jit_cache  # noqa: F401  (must precede every numba decorator)
+from . import controllers, metrics, observers, references, scenarios, vehicles
+from ._validation import ConfigError
+from .actuators import Saturation
+from .scenarios import Scenario
+from .sensors import SensorNoise
+from .sim import Result, simulate
+
+__version__ = "0.1.0"
+
+__all__ = ["ConfigError", "Result", "Saturation", "Scenario", "SensorNoise", "controllers",
+           "metrics", "observers", "references", "scenarios", "simulate", "vehicles"]

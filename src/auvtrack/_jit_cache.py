@@ -1,0 +1,44 @@
+"""Where numba keeps its compiled code, keyed by the sources that were compiled.
+
+numba invalidates a cached function when its own file changes, but not when a
+helper it inlines from another file does. We key the whole cache directory by a
+hash of every compiled module of the package, so an edit anywhere gives a fresh
+cache instead of a stale one. ``NUMBA_CACHE_DIR`` set by the user wins.
+Must run before any ``@njit(cache=True)`` decorator of the package executes.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+
+import numba
+
+
+def source_digest(root: Path) -> str:
+    """sha256 (12 hex digits) over every .py file under ``root`` that uses numba."""
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        data = path.read_bytes()
+        if b"njit" in data:
+            h.update(str(path.relative_to(root)).encode())
+            h.update(data)
+    return h.hexdigest()[:12]
+
+
+def configure() -> str:
+    """Point numba's cache at a per-source-hash directory; return the directory."""
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return os.environ["NUMBA_CACHE_DIR"]
+    base = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "auvtrack" / "numba"
+    target = base / source_digest(Path(__file__).parent)
+    try:
+        target.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return numba.config.CACHE_DIR  # read-only home: numba's own default
+    numba.config.CACHE_DIR = str(target)
+    return str(target)
+
+
+CACHE_DIR = configure()

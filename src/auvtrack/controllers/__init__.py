@@ -1,0 +1,24 @@
+"""Controllers: the proposed filter-error ORL controller and the baselines."""
+
+from .._validation import ConfigError
+from .base import DIAG_SLOTS, N_DIAG, Controller
+from .proposed import ProposedController
+from .rbf import GaussianBasis
+
+CONTROLLERS: dict[str, type[Controller]] = {
+    "proposed": ProposedController,
+}
+
+
+def make_controller(kind: str, **options) -> Controller:
+    """Build a registered controller by name with keyword options."""
+    if kind not in CONTROLLERS:
+        raise ConfigError(f"controller.kind: expected one of {sorted(CONTROLLERS)}, got {kind!r}")
+    try:
+        return CONTROLLERS[kind](**options)
+    except TypeError as exc:
+        raise ConfigError(f"controller ({kind}): {exc}") from None
+
+
+__all__ = ["Controller", "ProposedController", "GaussianBasis", "CONTROLLERS",
+           "make_controller", "DIAG_SLOTS", "N_DIAG"]

@@ -1,0 +1,316 @@
+"""The proposed controller: filter-error optimal RL with ESO, adaptive inertia and
+auxiliary saturation system (Li, Wang and Ma 2023, Section 3)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .._numerics import body_to_inertial, inertial_to_body, wrap_angle
+from .._validation import ConfigError, choice, scalar, vector
+from ..observers.eso import eso_update
+from .base import Controller
+from .rbf import GaussianBasis, rbf_eval
+
+# --- parameter vector layout ------------------------------------------------
+P_LAMBDA = 0        # (3) diag of Lambda, eq. (4)
+P_KS = 3            # K_s, eq. (22)
+P_GAMMA = 4         # discount gamma, eq. (16)
+P_LQ = 5            # lambda(Q), eq. (21)
+P_BETA = 6          # (9) ESO gains beta1, beta2, beta3, eq. (10)
+P_LC = 15           # critic rate l_c, eq. (34)
+P_LA = 16           # actor rate l_a, eq. (35)
+P_PSI = 17          # (3) Psi_i, eq. (38)
+P_OMEGA = 20        # (3) Omega_i, eq. (38)
+P_KCHI = 23         # (3) diag K_chi, eq. (41)
+P_KAPPA = 26        # kappa, eq. (41)
+P_TAUMAX = 27       # (3) limits the controller assumes, eq. (2)
+P_WIDTH = 30        # RBF width
+P_VEL_OBS = 31      # 1: s uses the ESO velocity x2_hat, 0: measured R nu
+P_EXPLORE = 32      # gain on the exploration signal n(t) (1 = paper, 0 = off)
+P_AUX_START = 33    # 1: below kappa chi' = -K_chi chi + 2 dDelta; 0: chi' = 0 as printed
+P_AUX_IMPLICIT = 34  # 1: semi-implicit update of the chi decay terms; 0: explicit Euler
+P_N = 35            # number of neurons N
+P_CENTRES = 36      # (N) RBF centre offsets
+
+# --- state vector layout ----------------------------------------------------
+X_ESO = 0           # (9) x1_hat, x2_hat, x3_hat, eq. (10)
+X_MHAT = 9          # (3) diag M_hat, eq. (38)
+X_CHI = 12          # (3) chi, eq. (41)
+X_WC = 15           # (N) critic weights, eq. (28); actor weights follow at X_WC + N
+
+
+@njit(cache=True, inline="always")
+def exploration_signal(t, out):
+    """Section 4: n(t), two components added to the surge and sway force [N]."""
+    s8 = math.sin(8.0 * t) ** 2
+    out[0] = 0.3 * s8 * math.cos(2.0 * t) + 0.3 * math.sin(20.0 * t) ** 2 * math.cos(5.0 * t)
+    out[1] = 0.2 * s8 * math.cos(5.0 * t) + 0.1 * s8 * math.cos(3.0 * t)
+
+
+@njit(cache=True)
+def proposed_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
+    """One sample of the proposed law; see :class:`ProposedController`."""
+    n = int(p[P_N])
+    centres = p[P_CENTRES:P_CENTRES + n]
+    wc = x[X_WC:X_WC + n]
+    wa = x[X_WC + n:X_WC + 2 * n]
+    ks = p[P_KS]
+    gamma = p[P_GAMMA]
+
+    # eq. (3), (6): tracking error and its derivative in the inertial frame
+    e = np.empty(3)
+    e_dot = np.empty(3)
+    omega = np.empty(3)
+    if p[P_VEL_OBS] > 0.5:
+        omega[:] = x[X_ESO + 3:X_ESO + 6]
+    else:
+        body_to_inertial(eta_m[2], nu_m, omega)
+    for i in range(3):
+        e[i] = eta_m[i] - ref[i]
+        e_dot[i] = omega[i] - ref[3 + i]
+    e[2] = wrap_angle(e[2])
+    # eq. (4), (8): filter error s = Lambda eta_e + eta_e_dot
+    s = np.empty(3)
+    for i in range(3):
+        s[i] = p[P_LAMBDA + i] * e[i] + e_dot[i]
+    f_hat = x[X_ESO + 6:X_ESO + 9]   # eq. (10): f_hat = x3_hat
+
+    phi = np.empty(n)
+    grad = np.empty((3, n))
+    rbf_eval(s, centres, p[P_WIDTH], phi, grad)
+    gwa = grad @ wa                  # (d phi^T / d s) W_a, (3,)
+    gwc = grad @ wc
+    # eq. (29): intermediate optimal control
+    dm = -ks * s - 0.5 * gwa
+    # xi = K_s s + 1/2 G W_a - Lambda eta_e_dot - f_hat + eta_d_ddot  (= -s_dot estimate, eq. 9)
+    xi = np.empty(3)
+    for i in range(3):
+        xi[i] = ks * s[i] + 0.5 * gwa[i] - p[P_LAMBDA + i] * e_dot[i] - f_hat[i] + ref[6 + i]
+    # regressor phi(t) below eq. (34): sigma = -(d phi / d s^T) xi - gamma phi
+    sigma = -(grad.T @ xi) - gamma * phi
+    ss = s @ s
+    ksgwa = ks * s + 0.5 * gwa
+    # eq. (32), (33): Bellman error e_c = H(s, delta_m, W_hat)
+    e_c = ((p[P_LQ] - gamma * ks) * ss + ksgwa @ ksgwa
+           - (2.0 * ks * s + gwc) @ xi - gamma * (wc @ phi))
+    j_hat = ks * ss + wc @ phi     # eq. (28)
+    norm = 1.0 + sigma @ sigma
+    # eq. (34): normalised gradient descent on E_c = e_c^2 / 2
+    wc_dot = -(p[P_LC] / norm) * e_c * sigma
+    # eq. (35): actor update
+    ggwa = grad.T @ gwa               # (d phi/d s^T)(d phi^T/d s) W_a
+    wa_dot = (0.5 * (grad.T @ s) - p[P_LA] * ggwa
+              + (p[P_LC] / (4.0 * norm)) * (sigma @ wc) * ggwa)
+
+    # eq. (37): inverse transformation with the inertia estimate
+    dm_body = np.empty(3)
+    inertial_to_body(eta_m[2], dm, dm_body)
+    chi = x[X_CHI:X_CHI + 3]
+    for i in range(3):
+        # eq. (42): delta_c = M_hat R^T delta_m + chi
+        tau_cmd[i] = x[X_MHAT + i] * dm_body[i] + chi[i]
+    if p[P_EXPLORE] != 0.0:
+        nt = np.empty(2)
+        exploration_signal(t, nt)
+        tau_cmd[0] += p[P_EXPLORE] * nt[0]
+        tau_cmd[1] += p[P_EXPLORE] * nt[1]
+    # eq. (2), (40): the saturation the controller expects and its excess
+    dd = np.empty(3)
+    for i in range(3):
+        lim = p[P_TAUMAX + i]
+        sat = min(max(tau_cmd[i], -lim), lim)
+        dd[i] = sat - tau_cmd[i]
+
+    # diagnostics at time t, before the states move on
+    diag[0:3] = s
+    diag[3:6] = f_hat
+    diag[6:9] = x[X_MHAT:X_MHAT + 3]
+    diag[9:12] = chi
+    diag[12:15] = dm
+    diag[15] = math.sqrt(wa @ wa)
+    diag[16] = math.sqrt(wc @ wc)
+    diag[17] = j_hat
+    diag[18] = e_c
+
+    # eq. (41): auxiliary system, chi' = -K chi - a chi + 2 dDelta, a = (2|s^T dD| + 3 dD^T dD)/||chi||^2
+    nchi = math.sqrt(chi @ chi)
+    if nchi >= p[P_KAPPA]:
+        a = (2.0 * abs(s @ dd) + 3.0 * (dd @ dd)) / (nchi * nchi)
+    else:
+        a = 0.0
+    active = nchi >= p[P_KAPPA] or p[P_AUX_START] > 0.5
+    if active:
+        for i in range(3):
+            k = p[P_KCHI + i]
+            if p[P_AUX_IMPLICIT] > 0.5:
+                # the decay terms are stiff near ||chi|| = kappa; treat them implicitly
+                chi[i] = (chi[i] + dt * 2.0 * dd[i]) / (1.0 + dt * (k + a))
+            else:
+                chi[i] += dt * (-(k + a) * chi[i] + 2.0 * dd[i])
+    # eq. (38): adaptive inertia estimate
+    for i in range(3):
+        x[X_MHAT + i] += -dt * p[P_PSI + i] * (dm[i] * s[i] + p[P_OMEGA + i] * x[X_MHAT + i])
+    for j in range(n):
+        wc[j] += dt * wc_dot[j]
+        wa[j] += dt * wa_dot[j]
+    # eq. (10): the ESO sees delta_m held over [t, t + dt]
+    eso_update(x[X_ESO:X_ESO + 9], eta_m, dm, p[P_BETA:P_BETA + 9], dt)
+
+
+class ProposedController(Controller):
+    """Filter-error adaptive optimal RL controller of Li, Wang and Ma (2023).
+
+    Filter error (eqs. 4, 8), ESO (10), critic (28) with update (34), actor (29)
+    with update (35), Bellman error (32, 33), adaptive inertia estimate (38),
+    inverse transformation (37), auxiliary saturation system (40, 41), final law
+    (42) and the exploration signal of Section 4. All keyword arguments default
+    to Section 4 of the paper or, where the paper is silent, to the documented
+    defaults of DESIGN.md section 3.
+
+    Parameters
+    ----------
+    filter_gain : float or (3,)
+        Lambda, diagonal (eq. 4). Paper: 1.2.
+    feedback_gain : float
+        K_s (eq. 22). Paper: 6.
+    discount : float
+        gamma (eq. 16). Paper: 0.6.
+    q_eigenvalue : float
+        lambda(Q) in eqs. (21), (32); Q = I (Remark 7) gives 1.
+    eso_beta1, eso_beta2, eso_beta3 : float or (3,)
+        ESO gains (eq. 10). Paper: 6, 8, 16.
+    critic_rate, actor_rate : float
+        l_c (eq. 34) and l_a (eq. 35). Paper: 0.1, 0.3.
+    inertia_rate, inertia_leakage : float or (3,)
+        Psi_i and Omega_i (eq. 38). Paper: 0.1, 0.01.
+    aux_gain : float or (3,)
+        K_chi, diagonal (eq. 41). Paper: 30.
+    aux_threshold : float
+        kappa (eq. 41), "a small constant". Default 0.01.
+    aux_below_threshold : {"start", "hold"}
+        Eq. (41) for ||chi|| < kappa. "hold" is as printed (chi' = 0, so chi
+        stays 0 forever from chi(0) = 0); "start" (default) uses
+        chi' = -K_chi chi + 2 dDelta so saturation can start it.
+    aux_update : {"semi-implicit", "euler"}
+        Discretisation of eq. (41). The term a chi with a ~ 1/||chi||^2 is stiff
+        near ||chi|| = kappa; "semi-implicit" (default) treats the decay terms
+        implicitly, "euler" is plain forward Euler.
+    n_neurons, rbf_low, rbf_high, rbf_width : int, float
+        Basis phi(s): n_neurons Gaussian RBFs, centres c_j [1,1,1] with c_j evenly
+        spaced on [rbf_low, rbf_high], width rbf_width. Paper: 12 neurons; the
+        rest is this library's default (-6, 6, 2).
+    initial_critic_weight, initial_actor_weight : float
+        W_c(0), W_a(0), every entry. Paper: 0.1.
+    initial_inertia : (3,)
+        M_hat(0) diagonal [kg, kg, kg m^2]. Paper silent; default (10, 10, 1).
+    exploration : bool
+        Add n(t) of Section 4 to the surge and sway force for the whole run.
+    velocity_source : {"measured", "observer"}
+        Velocity in s: measured omega = R nu (default) or the ESO estimate x2_hat.
+    tau_max : (3,)
+        Limits the controller assumes in eq. (40) [N, N, N m]. Default (80, 80, 5).
+    sample_time : float
+        Controller period [s] used by :meth:`step` when ``dt`` is not given.
+    """
+
+    name = "proposed"
+    kernel = proposed_step
+
+    def __init__(self, *, filter_gain=1.2, feedback_gain=6.0, discount=0.6, q_eigenvalue=1.0,
+                 eso_beta1=6.0, eso_beta2=8.0, eso_beta3=16.0, critic_rate=0.1, actor_rate=0.3,
+                 inertia_rate=0.1, inertia_leakage=0.01, aux_gain=30.0, aux_threshold=0.01,
+                 aux_below_threshold="start", aux_update="semi-implicit", n_neurons=12,
+                 rbf_low=-6.0, rbf_high=6.0, rbf_width=2.0, initial_critic_weight=0.1,
+                 initial_actor_weight=0.1, initial_inertia=(10.0, 10.0, 1.0), exploration=True,
+                 velocity_source="measured", tau_max=(80.0, 80.0, 5.0), sample_time=0.001):
+        super().__init__(sample_time=sample_time)
+        self.filter_gain = vector("filter_gain", filter_gain, 3, positive=True)
+        self.feedback_gain = scalar("feedback_gain", feedback_gain, positive=True)
+        self.discount = scalar("discount", discount, positive=True)
+        self.q_eigenvalue = scalar("q_eigenvalue", q_eigenvalue, positive=True)
+        self.eso_beta1 = vector("eso_beta1", eso_beta1, 3, positive=True)
+        self.eso_beta2 = vector("eso_beta2", eso_beta2, 3, positive=True)
+        self.eso_beta3 = vector("eso_beta3", eso_beta3, 3, positive=True)
+        self.critic_rate = scalar("critic_rate", critic_rate, positive=True)
+        self.actor_rate = scalar("actor_rate", actor_rate, positive=True)
+        self.inertia_rate = vector("inertia_rate", inertia_rate, 3, nonnegative=True)
+        self.inertia_leakage = vector("inertia_leakage", inertia_leakage, 3, nonnegative=True)
+        self.aux_gain = vector("aux_gain", aux_gain, 3, positive=True)
+        self.aux_threshold = scalar("aux_threshold", aux_threshold, positive=True)
+        self.aux_below_threshold = choice("aux_below_threshold", aux_below_threshold,
+                                          {"start", "hold"})
+        self.aux_update = choice("aux_update", aux_update, {"semi-implicit", "euler"})
+        self.basis = GaussianBasis(n_neurons, rbf_low, rbf_high, rbf_width)
+        self.initial_critic_weight = scalar("initial_critic_weight", initial_critic_weight)
+        self.initial_actor_weight = scalar("initial_actor_weight", initial_actor_weight)
+        self.initial_inertia = vector("initial_inertia", initial_inertia, 3, positive=True)
+        if not isinstance(exploration, bool):
+            raise ConfigError(f"exploration: expected true or false, got {exploration!r}")
+        self.exploration = exploration
+        self.velocity_source = choice("velocity_source", velocity_source,
+                                      {"measured", "observer"})
+        self.tau_max = vector("tau_max", tau_max, 3, positive=True)
+
+    def params_vector(self) -> np.ndarray:
+        n = self.basis.size
+        p = np.zeros(P_CENTRES + n)
+        p[P_LAMBDA:P_LAMBDA + 3] = self.filter_gain
+        p[P_KS] = self.feedback_gain
+        p[P_GAMMA] = self.discount
+        p[P_LQ] = self.q_eigenvalue
+        p[P_BETA:P_BETA + 9] = np.concatenate([self.eso_beta1, self.eso_beta2, self.eso_beta3])
+        p[P_LC] = self.critic_rate
+        p[P_LA] = self.actor_rate
+        p[P_PSI:P_PSI + 3] = self.inertia_rate
+        p[P_OMEGA:P_OMEGA + 3] = self.inertia_leakage
+        p[P_KCHI:P_KCHI + 3] = self.aux_gain
+        p[P_KAPPA] = self.aux_threshold
+        p[P_TAUMAX:P_TAUMAX + 3] = self.tau_max
+        p[P_WIDTH] = self.basis.width
+        p[P_VEL_OBS] = 1.0 if self.velocity_source == "observer" else 0.0
+        p[P_EXPLORE] = 1.0 if self.exploration else 0.0
+        p[P_AUX_START] = 1.0 if self.aux_below_threshold == "start" else 0.0
+        p[P_AUX_IMPLICIT] = 1.0 if self.aux_update == "semi-implicit" else 0.0
+        p[P_N] = n
+        p[P_CENTRES:] = self.basis.centres
+        return p
+
+    def state_layout(self) -> dict:
+        n = self.basis.size
+        return {"eta_hat": slice(0, 3), "omega_hat": slice(3, 6), "f_hat": slice(6, 9),
+                "m_hat": slice(X_MHAT, X_MHAT + 3), "chi": slice(X_CHI, X_CHI + 3),
+                "w_critic": slice(X_WC, X_WC + n), "w_actor": slice(X_WC + n, X_WC + 2 * n)}
+
+    def initial_state(self, eta, nu) -> np.ndarray:
+        """ESO at the measured eta and R nu with f_hat = 0; M_hat(0), chi(0) = 0, W(0)."""
+        n = self.basis.size
+        x = np.zeros(X_WC + 2 * n)
+        x[0:3] = eta
+        omega = np.empty(3)
+        body_to_inertial(float(eta[2]), np.asarray(nu, dtype=np.float64), omega)
+        x[3:6] = omega
+        x[X_MHAT:X_MHAT + 3] = self.initial_inertia
+        x[X_WC:X_WC + n] = self.initial_critic_weight
+        x[X_WC + n:X_WC + 2 * n] = self.initial_actor_weight
+        return x
+
+    def settings(self) -> dict:
+        return {
+            "filter_gain": self.filter_gain.tolist(), "feedback_gain": self.feedback_gain,
+            "discount": self.discount, "q_eigenvalue": self.q_eigenvalue,
+            "eso_beta1": self.eso_beta1.tolist(), "eso_beta2": self.eso_beta2.tolist(),
+            "eso_beta3": self.eso_beta3.tolist(), "critic_rate": self.critic_rate,
+            "actor_rate": self.actor_rate, "inertia_rate": self.inertia_rate.tolist(),
+            "inertia_leakage": self.inertia_leakage.tolist(), "aux_gain": self.aux_gain.tolist(),
+            "aux_threshold": self.aux_threshold, "aux_below_threshold": self.aux_below_threshold,
+            "aux_update": self.aux_update, "n_neurons": self.basis.size,
+            "rbf_low": self.basis.low, "rbf_high": self.basis.high, "rbf_width": self.basis.width,
+            "initial_critic_weight": self.initial_critic_weight,
+            "initial_actor_weight": self.initial_actor_weight,
+            "initial_inertia": self.initial_inertia.tolist(), "exploration": self.exploration,
+            "velocity_source": self.velocity_source, "tau_max": self.tau_max.tolist(),
+            "sample_time": self.sample_time,
+        }

@@ -1,0 +1,90 @@
+"""Tracking metrics of a :class:`~auvtrack.sim.Result`.
+
+All integrals use the trapezoidal rule on the result's time grid, from ``t0``
+to the end of the run. Channels are x [m], y [m], psi [rad].
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._validation import ConfigError
+
+
+def _window(res, t0: float):
+    t0 = float(t0)
+    if not np.isfinite(t0) or t0 < 0:
+        raise ConfigError(f"t0: must be finite and non-negative, got {t0}")
+    mask = res.t >= t0 - 1e-12
+    if mask.sum() < 2:
+        raise ConfigError(f"t0: {t0} s leaves fewer than two samples (run ends at "
+                          f"{res.t[-1]:.3f} s)")
+    return res.t[mask], mask
+
+
+def _integral(t, y):
+    return np.trapezoid(y, t, axis=0)
+
+
+def iae(res, t0: float = 10.0) -> np.ndarray:
+    """Eq. (48): integral of |eta_e| from t0 to the end, per channel; (3,) [m s, m s, rad s]."""
+    t, m = _window(res, t0)
+    return _integral(t, np.abs(res.eta_e[m]))
+
+
+def ise(res, t0: float = 10.0) -> np.ndarray:
+    """Integral of eta_e^2 per channel; (3,) [m^2 s, m^2 s, rad^2 s]."""
+    t, m = _window(res, t0)
+    return _integral(t, res.eta_e[m] ** 2)
+
+
+def itae(res, t0: float = 10.0) -> np.ndarray:
+    """Integral of t |eta_e| per channel; (3,) [m s^2, m s^2, rad s^2]."""
+    t, m = _window(res, t0)
+    return _integral(t, t[:, None] * np.abs(res.eta_e[m]))
+
+
+def rms(res, t0: float = 10.0) -> np.ndarray:
+    """Root mean square of eta_e per channel over [t0, end]; (3,) [m, m, rad]."""
+    t, m = _window(res, t0)
+    return np.sqrt(_integral(t, res.eta_e[m] ** 2) / (t[-1] - t[0]))
+
+
+def peak(res, t0: float = 10.0) -> np.ndarray:
+    """max |eta_e| per channel over [t0, end]; (3,) [m, m, rad]."""
+    _, m = _window(res, t0)
+    return np.max(np.abs(res.eta_e[m]), axis=0)
+
+
+def comprehensive_error(res) -> np.ndarray:
+    """Fig. 5: z = ||[eta_ex, eta_ey, eta_ez]|| at every sample; (n,)."""
+    return np.linalg.norm(res.eta_e, axis=1)
+
+
+def control_energy(res, t0: float = 0.0) -> float:
+    """Integral of ||tau||^2 of the applied input over [t0, end]."""
+    t, m = _window(res, t0)
+    return float(_integral(t, np.sum(res.tau[m] ** 2, axis=1)))
+
+
+def saturation_fraction(res, t0: float = 0.0, *, tol: float = 1e-9) -> np.ndarray:
+    """Fraction of samples in [t0, end] where each channel's command exceeds its limit; (3,)."""
+    _, m = _window(res, t0)
+    return np.mean(np.abs(res.tau_cmd[m] - res.tau[m]) > tol, axis=0)
+
+
+def summary(res, t0: float = 10.0) -> dict:
+    """Every metric of this module as a flat dict of floats (keys like ``iae_x``)."""
+    out = {"status": res.status, "t_stop": float(res.t_stop), "t0": float(t0)}
+    if len(res.t) < 2 or res.t[-1] <= t0:
+        return out
+    for name, fn in (("iae", iae), ("ise", ise), ("itae", itae), ("rms", rms), ("peak", peak)):
+        for label, v in zip(("x", "y", "psi"), fn(res, t0)):
+            out[f"{name}_{label}"] = float(v)
+    for label, v in zip(("x", "y", "psi"), iae(res, 0.0)):
+        out[f"iae0_{label}"] = float(v)
+    out["energy"] = control_energy(res, 0.0)
+    for label, v in zip(("x", "y", "psi"), saturation_fraction(res, 0.0)):
+        out[f"saturated_{label}"] = float(v)
+    out["z_final"] = float(comprehensive_error(res)[-1])
+    return out

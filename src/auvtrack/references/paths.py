@@ -1,0 +1,106 @@
+"""Concrete references: the paper's sinusoid, a circle and a straight line."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._validation import ConfigError, scalar
+from .base import Reference, ReferenceSample, tangent_heading
+
+
+@dataclass(frozen=True)
+class SineReference(Reference):
+    """x_d = speed t, y_d = amplitude sin(t / period), psi_d the tangent heading.
+
+    With the defaults this is the paper's reference (Section 4):
+    ``eta_d = [t, 4 sin(t/7), atan(4/7 cos(t/7))]`` ("artan" in the text is atan,
+    the heading of the path tangent).
+
+    Parameters
+    ----------
+    speed : float
+        Forward speed along x [m/s], positive.
+    amplitude : float
+        Lateral amplitude [m].
+    period : float
+        Time constant of the sine [s]: y_d = amplitude sin(t / period).
+    """
+
+    speed: float = 1.0
+    amplitude: float = 4.0
+    period: float = 7.0
+    name = "sine"
+
+    def __post_init__(self):
+        scalar("reference.speed", self.speed, positive=True)
+        scalar("reference.amplitude", self.amplitude)
+        scalar("reference.period", self.period, positive=True)
+
+    def evaluate(self, t) -> ReferenceSample:
+        t = np.asarray(t, dtype=np.float64)
+        a, w, u = self.amplitude, 1.0 / self.period, self.speed
+        x = u * t
+        y = a * np.sin(w * t)
+        xd = np.full_like(t, u)
+        yd = a * w * np.cos(w * t)
+        zero = np.zeros_like(t)
+        ydd = -a * w * w * np.sin(w * t)
+        yddd = -a * w ** 3 * np.cos(w * t)
+        psi, psi_d, psi_dd = tangent_heading(xd, yd, zero, ydd, zero, yddd)
+        return ReferenceSample(np.stack([x, y, psi], 1), np.stack([xd, yd, psi_d], 1),
+                               np.stack([zero, ydd, psi_dd], 1))
+
+
+@dataclass(frozen=True)
+class CircleReference(Reference):
+    """Circle of ``radius`` [m] starting at the origin heading +x, traversed at ``speed`` [m/s]."""
+
+    radius: float = 10.0
+    speed: float = 1.0
+    name = "circle"
+
+    def __post_init__(self):
+        scalar("reference.radius", self.radius, positive=True)
+        scalar("reference.speed", self.speed, positive=True)
+
+    def evaluate(self, t) -> ReferenceSample:
+        t = np.asarray(t, dtype=np.float64)
+        rad, w = self.radius, self.speed / self.radius
+        s, c = np.sin(w * t), np.cos(w * t)
+        eta = np.stack([rad * s, rad * (1 - c), w * t], 1)
+        deta = np.stack([rad * w * c, rad * w * s, np.full_like(t, w)], 1)
+        ddeta = np.stack([-rad * w * w * s, rad * w * w * c, np.zeros_like(t)], 1)
+        return ReferenceSample(eta, deta, ddeta)
+
+
+@dataclass(frozen=True)
+class LineReference(Reference):
+    """Straight line from the origin at ``heading`` [rad] with constant ``speed`` [m/s]."""
+
+    speed: float = 1.0
+    heading: float = 0.0
+    name = "line"
+
+    def __post_init__(self):
+        scalar("reference.speed", self.speed, positive=True)
+        scalar("reference.heading", self.heading)
+
+    def evaluate(self, t) -> ReferenceSample:
+        t = np.asarray(t, dtype=np.float64)
+        c, s = np.cos(self.heading), np.sin(self.heading)
+        eta = np.stack([self.speed * c * t, self.speed * s * t, np.full_like(t, self.heading)], 1)
+        deta = np.stack([np.full_like(t, self.speed * c), np.full_like(t, self.speed * s),
+                         np.zeros_like(t)], 1)
+        return ReferenceSample(eta, deta, np.zeros_like(eta))
+
+
+REFERENCES = {"sine": SineReference, "circle": CircleReference, "line": LineReference}
+
+
+def make_reference(kind: str = "sine", **params) -> Reference:
+    """Build a reference by name ("sine", "circle", "line") from keyword parameters."""
+    if kind not in REFERENCES:
+        raise ConfigError(f"reference.kind: expected one of {sorted(REFERENCES)}, got {kind!r}")
+    return REFERENCES[kind](**params)

@@ -1,0 +1,162 @@
+"""A scenario: everything one closed-loop run needs, and the paper's scenario."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ._validation import ConfigError, scalar, vector
+from .controllers import CONTROLLERS, Controller, make_controller
+from .references import Reference, SineReference
+from .sensors import SensorNoise
+from .vehicles import Vehicle, paper_auv
+
+PAPER_INITIAL_POSITION = (-2.0, 5.0, -math.pi / 8)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """Vehicle + reference + controller + limits + sensors + timing.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    controller : Controller
+        Its ``sample_time`` is the control period; it must be a multiple of ``time_step``.
+    reference : Reference
+    duration : float
+        Simulated time [s].
+    time_step : float
+        RK4 step of the plant [s].
+    initial_position : (3,)
+        eta(0) = [x, y, psi] [m, m, rad].
+    initial_velocity : (3,)
+        nu(0) = [u, v, r] [m/s, m/s, rad/s].
+    tau_max : (3,), optional
+        Actuator limits of eq. (2); default the vehicle's.
+    sensor_noise : SensorNoise, optional
+    seed : int
+        Seed of every random source of the run.
+    record_every : int
+        Keep every n-th step in the result (1 keeps all).
+    divergence_bound : float
+        A run stops as diverged when a position error [m] or velocity component exceeds it.
+    name : str
+    """
+
+    vehicle: Vehicle
+    controller: Controller
+    reference: Reference
+    duration: float = 90.0
+    time_step: float = 0.001
+    initial_position: tuple = PAPER_INITIAL_POSITION
+    initial_velocity: tuple = (0.0, 0.0, 0.0)
+    tau_max: tuple | None = None
+    sensor_noise: SensorNoise | None = None
+    seed: int = 0
+    record_every: int = 1
+    divergence_bound: float = 1.0e3
+    name: str = "scenario"
+    _checked: bool = field(default=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        if not isinstance(self.vehicle, Vehicle):
+            raise ConfigError(f"vehicle: expected a Vehicle, got {type(self.vehicle).__name__}")
+        if not isinstance(self.controller, Controller):
+            raise ConfigError(
+                f"controller: expected a Controller, got {type(self.controller).__name__}")
+        if not isinstance(self.reference, Reference):
+            raise ConfigError(
+                f"reference: expected a Reference, got {type(self.reference).__name__}")
+        h = scalar("time_step", self.time_step, positive=True)
+        duration = scalar("duration", self.duration, positive=True)
+        if duration < h:
+            raise ConfigError(f"duration: must be at least one time_step ({h}), got {duration}")
+        ratio = self.controller.sample_time / h
+        if abs(ratio - round(ratio)) > 1e-9 * max(ratio, 1.0) or round(ratio) < 1:
+            raise ConfigError(f"controller.sample_time: must be a positive multiple of time_step "
+                              f"({h}), got {self.controller.sample_time}")
+        object.__setattr__(self, "time_step", h)
+        object.__setattr__(self, "duration", duration)
+        object.__setattr__(self, "initial_position",
+                           tuple(vector("initial_position", self.initial_position, 3)))
+        object.__setattr__(self, "initial_velocity",
+                           tuple(vector("initial_velocity", self.initial_velocity, 3)))
+        limits = self.vehicle.tau_max if self.tau_max is None else self.tau_max
+        object.__setattr__(self, "tau_max", tuple(vector("tau_max", limits, 3, positive=True)))
+        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) \
+                or self.seed < 0:
+            raise ConfigError(f"seed: expected a non-negative integer, got {self.seed!r}")
+        if isinstance(self.record_every, bool) or not isinstance(self.record_every,
+                                                                 (int, np.integer)) \
+                or self.record_every < 1:
+            raise ConfigError(f"record_every: expected a positive integer, got "
+                              f"{self.record_every!r}")
+        scalar("divergence_bound", self.divergence_bound, positive=True)
+
+    def describe(self) -> dict:
+        """Resolved settings, JSON friendly."""
+        ref = self.reference
+        ref_d = {k: getattr(ref, k) for k in getattr(ref, "__dataclass_fields__", {})}
+        noise = None
+        if self.sensor_noise is not None:
+            sn = self.sensor_noise
+            noise = {"eta_std": sn.eta_std.tolist(), "nu_std": sn.nu_std.tolist(),
+                     "start": sn.start, "stop": sn.stop}
+        return {
+            "name": self.name, "duration": self.duration, "time_step": self.time_step,
+            "initial_position": list(self.initial_position),
+            "initial_velocity": list(self.initial_velocity), "tau_max": list(self.tau_max),
+            "seed": int(self.seed), "record_every": int(self.record_every),
+            "divergence_bound": self.divergence_bound, "vehicle": self.vehicle.name,
+            "reference": {"kind": ref.name, **ref_d}, "sensor_noise": noise,
+            "controller": {"kind": self.controller.name, **self.controller.settings()},
+        }
+
+
+def paper_noise() -> SensorNoise:
+    """Remark 6: noise on eta for 50 < t < 55 s (size: this library's default)."""
+    return SensorNoise()
+
+
+def paper(controller: str | Controller = "proposed", *, sensor_noise: bool | SensorNoise = False,
+          seed: int = 0, duration: float = 90.0, time_step: float = 0.001,
+          controller_options: dict | None = None, **scenario_options) -> Scenario:
+    """The experiment of Section 4 of Li, Wang and Ma (2023).
+
+    Parameters
+    ----------
+    controller : str or Controller
+        One of ``auvtrack.controllers.CONTROLLERS`` ("proposed", "l-orl", "b-orl", ...)
+        or a controller instance.
+    sensor_noise : bool or SensorNoise
+        True adds the noise of Remark 6 (Table 2).
+    seed : int
+        Seed of the noise.
+    duration, time_step : float
+        [s]; the paper runs 90 s, the default step is 1 ms.
+    controller_options : dict, optional
+        Keyword arguments for the controller (gains and options).
+    **scenario_options
+        Other :class:`Scenario` fields.
+    """
+    vehicle = scenario_options.pop("vehicle", None) or paper_auv()
+    if isinstance(controller, str):
+        opts = dict(controller_options or {})
+        opts.setdefault("sample_time", time_step)
+        opts.setdefault("tau_max", tuple(vehicle.tau_max))
+        controller = make_controller(controller, **opts)
+    elif controller_options:
+        raise ConfigError("controller_options: only with a controller name, not an instance")
+    noise = paper_noise() if sensor_noise is True else (sensor_noise or None)
+    return Scenario(vehicle=vehicle, controller=controller,
+                    reference=scenario_options.pop("reference", None) or SineReference(),
+                    duration=duration, time_step=time_step, sensor_noise=noise, seed=seed,
+                    name=scenario_options.pop("name", f"paper/{controller.name}"
+                                              + ("+noise" if noise else "")),
+                    **scenario_options)
+
+
+__all__ = ["Scenario", "paper", "paper_noise", "CONTROLLERS", "PAPER_INITIAL_POSITION"]

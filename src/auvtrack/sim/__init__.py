@@ -1,0 +1,6 @@
+"""Closed-loop simulation."""
+
+from .result import Result
+from .simulate import simulate
+
+__all__ = ["Result", "simulate"]

@@ -1,0 +1,113 @@
+"""simulate(scenario) -> Result: the fixed-step closed loop."""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from ..controllers.base import DIAG_SLOTS, N_DIAG
+from .loop import STATUS_BOUND, STATUS_NONFINITE, compiled_loop
+from .result import Result
+
+
+def _steps(scenario) -> tuple[int, int]:
+    h = scenario.time_step
+    n = int(round(scenario.duration / h))
+    every = int(round(scenario.controller.sample_time / h))
+    return n, max(every, 1)
+
+
+def simulate(scenario, *, progress: Callable[[float], None] | None = None,
+             chunk_seconds: float = 5.0) -> Result:
+    """Run one scenario to its end, or until it diverges.
+
+    The plant is integrated with fixed-step RK4 at ``scenario.time_step``; the
+    controller is sampled every ``controller.sample_time`` and its command held
+    (zero-order hold); eq. (2) saturates between controller and plant.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Vehicle, reference, controller, timing, initial state, noise and seed.
+    progress : callable, optional
+        Called with the fraction done (0..1) after every chunk.
+    chunk_seconds : float
+        Simulated time per compiled call when ``progress`` is given [s].
+
+    Returns
+    -------
+    Result
+        With ``status`` "ok", or "diverged" and the time it stopped.
+    """
+    h = scenario.time_step
+    n, control_every = _steps(scenario)
+    record_every = scenario.record_every
+    t_grid = np.arange(n + 1) * h
+    ref = scenario.reference.evaluate(t_grid).stacked()
+    rng = np.random.default_rng(scenario.seed)
+    if scenario.sensor_noise is not None:
+        noise = np.ascontiguousarray(scenario.sensor_noise.sample(t_grid, rng))
+    else:
+        noise = np.zeros((1, 6))
+    eta = np.array(scenario.initial_position, dtype=np.float64)
+    nu = np.array(scenario.initial_velocity, dtype=np.float64)
+    ctrl = scenario.controller
+    p = ctrl.params_vector()
+    x = ctrl.initial_state(eta + noise[0, :3], nu + noise[0, 3:])
+    tau_max = np.asarray(scenario.tau_max, dtype=np.float64)
+    n_rec = n // record_every + 1
+    out_eta = np.full((n_rec, 3), np.nan)
+    out_nu = np.full((n_rec, 3), np.nan)
+    out_tau_cmd = np.full((n_rec, 3), np.nan)
+    out_tau = np.full((n_rec, 3), np.nan)
+    out_diag = np.full((n_rec, N_DIAG), np.nan)
+    tau_cmd = np.zeros(3)
+    tau = np.zeros(3)
+    diag = np.full(N_DIAG, np.nan)
+    work = np.zeros((12, 3))
+    loop = compiled_loop(type(ctrl).kernel)
+
+    chunk = n + 1 if progress is None else max(int(chunk_seconds / h), 1)
+    status, k = 0, 0
+    k_begin = 0
+    while k_begin <= n:
+        k_end = min(k_begin + chunk, n + 1)
+        status, k = loop(scenario.vehicle.params, p, x, ref, noise, tau_max, h, control_every,
+                         record_every, scenario.divergence_bound, k_begin, k_end, eta, nu,
+                         tau_cmd, tau, diag, work, out_eta, out_nu, out_tau_cmd, out_tau,
+                         out_diag)
+        if progress is not None:
+            progress(min(k / n if n else 1.0, 1.0))
+        if status != 0:
+            break
+        k_begin = k_end
+
+    if status == 0:
+        rows, state, message, t_stop = n_rec, "ok", "", n * h
+    else:
+        t_stop = k * h
+        rows = min(k // record_every + 1, n_rec)
+        # the state reached at the stop is the last row, even between records
+        if status == STATUS_NONFINITE:
+            message = f"non-finite state, weights or input at t = {t_stop:.3f} s"
+        else:
+            message = (f"tracking error or velocity beyond divergence_bound = "
+                       f"{scenario.divergence_bound:g} at t = {t_stop:.3f} s")
+        state = "diverged"
+        if k % record_every == 0 and rows - 1 < n_rec:
+            out_eta[rows - 1] = eta
+            out_nu[rows - 1] = nu
+    sl = slice(0, rows)
+    rec = slice(0, rows * record_every, record_every)
+    d = out_diag[sl]
+    return Result(
+        t=t_grid[rec][:rows], eta=out_eta[sl], nu=out_nu[sl], eta_d=ref[rec, 0:3][:rows],
+        eta_d_dot=ref[rec, 3:6][:rows], eta_d_ddot=ref[rec, 6:9][:rows],
+        tau_cmd=out_tau_cmd[sl], tau=out_tau[sl], s=d[:, DIAG_SLOTS["s"]],
+        f_hat=d[:, DIAG_SLOTS["f_hat"]], m_hat=d[:, DIAG_SLOTS["m_hat"]],
+        chi=d[:, DIAG_SLOTS["chi"]], delta_m=d[:, DIAG_SLOTS["delta_m"]],
+        wa_norm=d[:, DIAG_SLOTS["wa_norm"]], wc_norm=d[:, DIAG_SLOTS["wc_norm"]],
+        J_hat=d[:, DIAG_SLOTS["J_hat"]], e_c=d[:, DIAG_SLOTS["e_c"]], status=state,
+        message=message, t_stop=t_stop, seed=scenario.seed, controller=ctrl.name,
+        settings=scenario.describe())
