@@ -8,11 +8,11 @@ import math
 import numpy as np
 from numba import njit
 
-from .._numerics import body_to_inertial, inertial_to_body, wrap_angle
+from .._numerics import body_to_inertial, wrap_angle
 from .._validation import ConfigError, choice, scalar, vector
 from ..observers.eso import eso_update
 from .base import Controller
-from .rbf import GaussianBasis, rbf_eval
+from .rbf import GaussianBasis
 
 # --- parameter vector layout ------------------------------------------------
 P_LAMBDA = 0        # (3) diag of Lambda, eq. (4)
@@ -43,121 +43,166 @@ X_WC = 15           # (N) critic weights, eq. (28); actor weights follow at X_WC
 
 
 @njit(cache=True, inline="always")
-def exploration_signal(t, out):
-    """Section 4: n(t), two components added to the surge and sway force [N]."""
+def exploration_signal(t):
+    """Section 4: n(t) = (n_surge, n_sway) [N], added to the surge and sway force."""
     s8 = math.sin(8.0 * t) ** 2
-    out[0] = 0.3 * s8 * math.cos(2.0 * t) + 0.3 * math.sin(20.0 * t) ** 2 * math.cos(5.0 * t)
-    out[1] = 0.2 * s8 * math.cos(5.0 * t) + 0.1 * s8 * math.cos(3.0 * t)
+    return (0.3 * s8 * math.cos(2.0 * t) + 0.3 * math.sin(20.0 * t) ** 2 * math.cos(5.0 * t),
+            0.2 * s8 * math.cos(5.0 * t) + 0.1 * s8 * math.cos(3.0 * t))
 
 
 @njit(cache=True)
 def proposed_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
-    """One sample of the proposed law; see :class:`ProposedController`."""
+    """One sample of the proposed law; see :class:`ProposedController`.
+
+    Written with scalar 3-vectors and one pass per neuron so the hot path
+    allocates a single (N,) array and calls no BLAS.
+    """
     n = int(p[P_N])
-    centres = p[P_CENTRES:P_CENTRES + n]
-    wc = x[X_WC:X_WC + n]
-    wa = x[X_WC + n:X_WC + 2 * n]
+    wc0 = X_WC
+    wa0 = X_WC + n
     ks = p[P_KS]
     gamma = p[P_GAMMA]
+    lam0, lam1, lam2 = p[P_LAMBDA], p[P_LAMBDA + 1], p[P_LAMBDA + 2]
+    psi = eta_m[2]
+    cp = math.cos(psi)
+    sp = math.sin(psi)
 
-    # eq. (3), (6): tracking error and its derivative in the inertial frame
-    e = np.empty(3)
-    e_dot = np.empty(3)
-    omega = np.empty(3)
+    # eq. (3), (6): errors in the inertial frame; omega = R(psi) nu or the ESO's x2_hat
     if p[P_VEL_OBS] > 0.5:
-        omega[:] = x[X_ESO + 3:X_ESO + 6]
+        om0, om1, om2 = x[X_ESO + 3], x[X_ESO + 4], x[X_ESO + 5]
     else:
-        body_to_inertial(eta_m[2], nu_m, omega)
-    for i in range(3):
-        e[i] = eta_m[i] - ref[i]
-        e_dot[i] = omega[i] - ref[3 + i]
-    e[2] = wrap_angle(e[2])
+        om0 = cp * nu_m[0] - sp * nu_m[1]
+        om1 = sp * nu_m[0] + cp * nu_m[1]
+        om2 = nu_m[2]
+    e0 = eta_m[0] - ref[0]
+    e1 = eta_m[1] - ref[1]
+    e2 = wrap_angle(eta_m[2] - ref[2])
+    ed0 = om0 - ref[3]
+    ed1 = om1 - ref[4]
+    ed2 = om2 - ref[5]
     # eq. (4), (8): filter error s = Lambda eta_e + eta_e_dot
-    s = np.empty(3)
-    for i in range(3):
-        s[i] = p[P_LAMBDA + i] * e[i] + e_dot[i]
-    f_hat = x[X_ESO + 6:X_ESO + 9]   # eq. (10): f_hat = x3_hat
+    s0 = lam0 * e0 + ed0
+    s1 = lam1 * e1 + ed1
+    s2 = lam2 * e2 + ed2
+    fh0, fh1, fh2 = x[X_ESO + 6], x[X_ESO + 7], x[X_ESO + 8]   # eq. (10): f_hat = x3_hat
 
+    # pass 1: phi_j and G W_a, G W_c with G = d phi^T / d s (3 x N), Gaussian RBFs
+    w2 = p[P_WIDTH] * p[P_WIDTH]
     phi = np.empty(n)
-    grad = np.empty((3, n))
-    rbf_eval(s, centres, p[P_WIDTH], phi, grad)
-    gwa = grad @ wa                  # (d phi^T / d s) W_a, (3,)
-    gwc = grad @ wc
+    ga0 = ga1 = ga2 = 0.0
+    gc0 = gc1 = gc2 = 0.0
+    wcphi = 0.0
+    wa2 = 0.0
+    wcn2 = 0.0
+    for j in range(n):
+        c = p[P_CENTRES + j]
+        d0, d1, d2 = s0 - c, s1 - c, s2 - c
+        ph = math.exp(-(d0 * d0 + d1 * d1 + d2 * d2) / w2)
+        phi[j] = ph
+        k = -2.0 * ph / w2
+        wa = x[wa0 + j]
+        wc = x[wc0 + j]
+        ga0 += k * d0 * wa
+        ga1 += k * d1 * wa
+        ga2 += k * d2 * wa
+        gc0 += k * d0 * wc
+        gc1 += k * d1 * wc
+        gc2 += k * d2 * wc
+        wcphi += wc * ph
+        wa2 += wa * wa
+        wcn2 += wc * wc
     # eq. (29): intermediate optimal control
-    dm = -ks * s - 0.5 * gwa
+    dm0 = -ks * s0 - 0.5 * ga0
+    dm1 = -ks * s1 - 0.5 * ga1
+    dm2 = -ks * s2 - 0.5 * ga2
     # xi = K_s s + 1/2 G W_a - Lambda eta_e_dot - f_hat + eta_d_ddot  (= -s_dot estimate, eq. 9)
-    xi = np.empty(3)
-    for i in range(3):
-        xi[i] = ks * s[i] + 0.5 * gwa[i] - p[P_LAMBDA + i] * e_dot[i] - f_hat[i] + ref[6 + i]
-    # regressor phi(t) below eq. (34): sigma = -(d phi / d s^T) xi - gamma phi
-    sigma = -(grad.T @ xi) - gamma * phi
-    ss = s @ s
-    ksgwa = ks * s + 0.5 * gwa
-    # eq. (32), (33): Bellman error e_c = H(s, delta_m, W_hat)
-    e_c = ((p[P_LQ] - gamma * ks) * ss + ksgwa @ ksgwa
-           - (2.0 * ks * s + gwc) @ xi - gamma * (wc @ phi))
-    j_hat = ks * ss + wc @ phi     # eq. (28)
-    norm = 1.0 + sigma @ sigma
-    # eq. (34): normalised gradient descent on E_c = e_c^2 / 2
-    wc_dot = -(p[P_LC] / norm) * e_c * sigma
-    # eq. (35): actor update
-    ggwa = grad.T @ gwa               # (d phi/d s^T)(d phi^T/d s) W_a
-    wa_dot = (0.5 * (grad.T @ s) - p[P_LA] * ggwa
-              + (p[P_LC] / (4.0 * norm)) * (sigma @ wc) * ggwa)
+    xi0 = -dm0 - lam0 * ed0 - fh0 + ref[6]
+    xi1 = -dm1 - lam1 * ed1 - fh1 + ref[7]
+    xi2 = -dm2 - lam2 * ed2 - fh2 + ref[8]
+    ss = s0 * s0 + s1 * s1 + s2 * s2
+    # eq. (32), (33): Bellman error e_c = H(s, delta_m, W_hat); note K_s s + G W_a / 2 = -delta_m
+    e_c = ((p[P_LQ] - gamma * ks) * ss + (dm0 * dm0 + dm1 * dm1 + dm2 * dm2)
+           - ((2.0 * ks * s0 + gc0) * xi0 + (2.0 * ks * s1 + gc1) * xi1
+              + (2.0 * ks * s2 + gc2) * xi2)
+           - gamma * wcphi)
+    j_hat = ks * ss + wcphi          # eq. (28)
 
-    # eq. (37): inverse transformation with the inertia estimate
-    dm_body = np.empty(3)
-    inertial_to_body(eta_m[2], dm, dm_body)
-    chi = x[X_CHI:X_CHI + 3]
-    for i in range(3):
-        # eq. (42): delta_c = M_hat R^T delta_m + chi
-        tau_cmd[i] = x[X_MHAT + i] * dm_body[i] + chi[i]
+    # pass 2: regressor below eq. (34), sigma_j = -(d phi_j / d s) . xi - gamma phi_j
+    sig2 = 0.0
+    sigwc = 0.0
+    for j in range(n):
+        c = p[P_CENTRES + j]
+        ph = phi[j]
+        k = -2.0 * ph / w2
+        sg = -k * ((s0 - c) * xi0 + (s1 - c) * xi1 + (s2 - c) * xi2) - gamma * ph
+        sig2 += sg * sg
+        sigwc += sg * x[wc0 + j]
+    norm = 1.0 + sig2
+    kc = -(p[P_LC] / norm) * e_c                 # eq. (34)
+    ka = (p[P_LC] / (4.0 * norm)) * sigwc - p[P_LA]  # eq. (35), both G^T G W_a terms
+
+    # eq. (37), (42): delta_c = M_hat R^T delta_m + chi
+    chi0, chi1, chi2 = x[X_CHI], x[X_CHI + 1], x[X_CHI + 2]
+    b0 = cp * dm0 + sp * dm1
+    b1 = -sp * dm0 + cp * dm1
+    tau_cmd[0] = x[X_MHAT] * b0 + chi0
+    tau_cmd[1] = x[X_MHAT + 1] * b1 + chi1
+    tau_cmd[2] = x[X_MHAT + 2] * dm2 + chi2
     if p[P_EXPLORE] != 0.0:
-        nt = np.empty(2)
-        exploration_signal(t, nt)
-        tau_cmd[0] += p[P_EXPLORE] * nt[0]
-        tau_cmd[1] += p[P_EXPLORE] * nt[1]
-    # eq. (2), (40): the saturation the controller expects and its excess
-    dd = np.empty(3)
-    for i in range(3):
-        lim = p[P_TAUMAX + i]
-        sat = min(max(tau_cmd[i], -lim), lim)
-        dd[i] = sat - tau_cmd[i]
+        n0, n1 = exploration_signal(t)   # Section 4
+        tau_cmd[0] += p[P_EXPLORE] * n0
+        tau_cmd[1] += p[P_EXPLORE] * n1
+    # eq. (2), (40): the saturation the controller expects, and its excess dDelta = delta - delta_c
+    dd0 = min(max(tau_cmd[0], -p[P_TAUMAX]), p[P_TAUMAX]) - tau_cmd[0]
+    dd1 = min(max(tau_cmd[1], -p[P_TAUMAX + 1]), p[P_TAUMAX + 1]) - tau_cmd[1]
+    dd2 = min(max(tau_cmd[2], -p[P_TAUMAX + 2]), p[P_TAUMAX + 2]) - tau_cmd[2]
 
     # diagnostics at time t, before the states move on
-    diag[0:3] = s
-    diag[3:6] = f_hat
-    diag[6:9] = x[X_MHAT:X_MHAT + 3]
-    diag[9:12] = chi
-    diag[12:15] = dm
-    diag[15] = math.sqrt(wa @ wa)
-    diag[16] = math.sqrt(wc @ wc)
+    diag[0], diag[1], diag[2] = s0, s1, s2
+    diag[3], diag[4], diag[5] = fh0, fh1, fh2
+    diag[6], diag[7], diag[8] = x[X_MHAT], x[X_MHAT + 1], x[X_MHAT + 2]
+    diag[9], diag[10], diag[11] = chi0, chi1, chi2
+    diag[12], diag[13], diag[14] = dm0, dm1, dm2
+    diag[15] = math.sqrt(wa2)
+    diag[16] = math.sqrt(wcn2)
     diag[17] = j_hat
     diag[18] = e_c
 
-    # eq. (41): auxiliary system, chi' = -K chi - a chi + 2 dDelta, a = (2|s^T dD| + 3 dD^T dD)/||chi||^2
-    nchi = math.sqrt(chi @ chi)
-    if nchi >= p[P_KAPPA]:
-        a = (2.0 * abs(s @ dd) + 3.0 * (dd @ dd)) / (nchi * nchi)
-    else:
-        a = 0.0
-    active = nchi >= p[P_KAPPA] or p[P_AUX_START] > 0.5
-    if active:
-        for i in range(3):
-            k = p[P_KCHI + i]
-            if p[P_AUX_IMPLICIT] > 0.5:
-                # the decay terms are stiff near ||chi|| = kappa; treat them implicitly
-                chi[i] = (chi[i] + dt * 2.0 * dd[i]) / (1.0 + dt * (k + a))
-            else:
-                chi[i] += dt * (-(k + a) * chi[i] + 2.0 * dd[i])
-    # eq. (38): adaptive inertia estimate
-    for i in range(3):
-        x[X_MHAT + i] += -dt * p[P_PSI + i] * (dm[i] * s[i] + p[P_OMEGA + i] * x[X_MHAT + i])
+    # pass 3: eq. (34) critic and eq. (35) actor, forward Euler
     for j in range(n):
-        wc[j] += dt * wc_dot[j]
-        wa[j] += dt * wa_dot[j]
+        c = p[P_CENTRES + j]
+        ph = phi[j]
+        k = -2.0 * ph / w2
+        g0, g1, g2 = k * (s0 - c), k * (s1 - c), k * (s2 - c)
+        sg = -(g0 * xi0 + g1 * xi1 + g2 * xi2) - gamma * ph
+        gs = g0 * s0 + g1 * s1 + g2 * s2          # (d phi_j / d s) s
+        ggwa = g0 * ga0 + g1 * ga1 + g2 * ga2      # row j of (d phi/d s^T)(d phi^T/d s) W_a
+        x[wc0 + j] += dt * kc * sg
+        x[wa0 + j] += dt * (0.5 * gs + ka * ggwa)
+
+    # eq. (41): chi' = -K_chi chi - a chi + 2 dDelta, a = (2|s^T dDelta| + 3 dDelta^T dDelta)/||chi||^2
+    nchi2 = chi0 * chi0 + chi1 * chi1 + chi2 * chi2
+    kappa = p[P_KAPPA]
+    above = nchi2 >= kappa * kappa
+    if above or p[P_AUX_START] > 0.5:
+        a = 0.0
+        if above:
+            a = (2.0 * abs(s0 * dd0 + s1 * dd1 + s2 * dd2)
+                 + 3.0 * (dd0 * dd0 + dd1 * dd1 + dd2 * dd2)) / nchi2
+        implicit = p[P_AUX_IMPLICIT] > 0.5
+        for i, (ch, d) in enumerate(((chi0, dd0), (chi1, dd1), (chi2, dd2))):
+            kk = p[P_KCHI + i] + a
+            if implicit:
+                # the decay terms are stiff near ||chi|| = kappa; treat them implicitly
+                x[X_CHI + i] = (ch + dt * 2.0 * d) / (1.0 + dt * kk)
+            else:
+                x[X_CHI + i] = ch + dt * (-kk * ch + 2.0 * d)
+    # eq. (38): adaptive inertia estimate
+    x[X_MHAT] -= dt * p[P_PSI] * (dm0 * s0 + p[P_OMEGA] * x[X_MHAT])
+    x[X_MHAT + 1] -= dt * p[P_PSI + 1] * (dm1 * s1 + p[P_OMEGA + 1] * x[X_MHAT + 1])
+    x[X_MHAT + 2] -= dt * p[P_PSI + 2] * (dm2 * s2 + p[P_OMEGA + 2] * x[X_MHAT + 2])
     # eq. (10): the ESO sees delta_m held over [t, t + dt]
-    eso_update(x[X_ESO:X_ESO + 9], eta_m, dm, p[P_BETA:P_BETA + 9], dt)
+    eso_update(x[X_ESO:X_ESO + 9], eta_m, (dm0, dm1, dm2), p[P_BETA:P_BETA + 9], dt)
 
 
 class ProposedController(Controller):

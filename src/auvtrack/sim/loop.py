@@ -28,7 +28,7 @@ def controller_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):  # pragma: no
 
 
 def _closed_loop_template(vp, p, x, ref, noise, tau_max, h, control_every, record_every,
-                          bound, k_begin, k_end, eta, nu, tau_cmd, tau, diag, work,
+                          bound, k_begin, k_end, eta, nu, tau_cmd, tau, diag, meas,
                           out_eta, out_nu, out_tau_cmd, out_tau, out_diag):
     """Run steps k_begin .. k_end - 1; step k samples at t = k h, then integrates.
 
@@ -36,8 +36,8 @@ def _closed_loop_template(vp, p, x, ref, noise, tau_max, h, control_every, recor
     the run stopped (1 non-finite, 2 beyond ``bound``).
     """
     has_noise = noise.shape[0] > 1
-    eta_m = work[10]
-    nu_m = work[11]
+    eta_m = meas[0]
+    nu_m = meas[1]
     n_steps = ref.shape[0] - 1
     for k in range(k_begin, k_end):
         t = k * h
@@ -53,14 +53,16 @@ def _closed_loop_template(vp, p, x, ref, noise, tau_max, h, control_every, recor
                     return STATUS_NONFINITE, k
         if k % record_every == 0:
             j = k // record_every
-            out_eta[j] = eta
-            out_nu[j] = nu
-            out_tau_cmd[j] = tau_cmd
-            out_tau[j] = tau
-            out_diag[j] = diag
+            for i in range(3):
+                out_eta[j, i] = eta[i]
+                out_nu[j, i] = nu[i]
+                out_tau_cmd[j, i] = tau_cmd[i]
+                out_tau[j, i] = tau[i]
+            for i in range(diag.shape[0]):
+                out_diag[j, i] = diag[i]
         if k == n_steps:
             break
-        rk4_step(vp, eta, nu, tau, h, work)
+        rk4_step(vp, eta, nu, tau, h)
         for i in range(3):
             if not (math.isfinite(eta[i]) and math.isfinite(nu[i])):
                 return STATUS_NONFINITE, k + 1

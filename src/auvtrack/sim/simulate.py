@@ -65,7 +65,7 @@ def simulate(scenario, *, progress: Callable[[float], None] | None = None,
     tau_cmd = np.zeros(3)
     tau = np.zeros(3)
     diag = np.full(N_DIAG, np.nan)
-    work = np.zeros((12, 3))
+    meas = np.zeros((2, 3))
     loop = compiled_loop(type(ctrl).kernel)
 
     chunk = n + 1 if progress is None else max(int(chunk_seconds / h), 1)
@@ -75,7 +75,7 @@ def simulate(scenario, *, progress: Callable[[float], None] | None = None,
         k_end = min(k_begin + chunk, n + 1)
         status, k = loop(scenario.vehicle.params, p, x, ref, noise, tau_max, h, control_every,
                          record_every, scenario.divergence_bound, k_begin, k_end, eta, nu,
-                         tau_cmd, tau, diag, work, out_eta, out_nu, out_tau_cmd, out_tau,
+                         tau_cmd, tau, diag, meas, out_eta, out_nu, out_tau_cmd, out_tau,
                          out_diag)
         if progress is not None:
             progress(min(k / n if n else 1.0, 1.0))
