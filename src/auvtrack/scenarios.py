@@ -142,6 +142,7 @@ def paper(controller: str | Controller = "proposed", *, sensor_noise: bool | Sen
     **scenario_options
         Other :class:`Scenario` fields.
     """
+    time_step = scalar("time_step", time_step, positive=True)
     vehicle = scenario_options.pop("vehicle", None) or paper_auv()
     if isinstance(controller, str):
         opts = dict(controller_options or {})

@@ -101,7 +101,7 @@ class Controller:
         ref = np.concatenate([np.asarray(eta_d, float), np.asarray(eta_d_dot, float),
                               np.asarray(eta_d_ddot, float)])
         tau = np.empty(3)
-        self.kernel(self._p, self.state, float(t), float(self.sample_time if dt is None else dt),
+        type(self).kernel(self._p, self.state, float(t), float(self.sample_time if dt is None else dt),
                     np.asarray(eta, dtype=np.float64), np.asarray(nu, dtype=np.float64),
                     ref, tau, self.diagnostics)
         return tau
