@@ -1,0 +1,63 @@
+"""A checker every registered controller passes (in the spirit of Gymnasium's env checker)."""
+
+from __future__ import annotations
+
+import inspect
+import math
+
+import numpy as np
+
+from .._validation import ConfigError
+from .base import N_DIAG, Controller
+
+
+def check_controller(ctrl: Controller) -> None:
+    """Raise ``AssertionError`` with a reason if ``ctrl`` breaks the controller contract.
+
+    Checks: the class has a compiled ``kernel`` and a ``name``; every constructor
+    option is keyword-only with a default; ``settings()`` lists every option and
+    rebuilds an identical controller; ``params_vector`` and ``initial_state`` are
+    finite float64 vectors; one kernel step from the paper's initial state writes a
+    finite command of shape (3,) and a diagnostics vector of length N_DIAG, does
+    not change the parameters, is deterministic, and leaves a finite state.
+    """
+    cls = type(ctrl)
+    assert isinstance(ctrl, Controller), f"{cls.__name__} is not a Controller"
+    assert isinstance(cls.name, str) and cls.name != "controller", f"{cls.__name__}: set a name"
+    assert hasattr(cls.kernel, "py_func"), f"{cls.__name__}.kernel is not a numba function"
+    sig = inspect.signature(cls.__init__)
+    options = [p for p in sig.parameters.values() if p.name != "self"]
+    for p in options:
+        assert p.kind is inspect.Parameter.KEYWORD_ONLY, f"{cls.name}: option {p.name} is not keyword-only"
+        assert p.default is not inspect.Parameter.empty, f"{cls.name}: option {p.name} has no default"
+    settings = ctrl.settings()
+    missing = {p.name for p in options} - set(settings)
+    assert not missing, f"{cls.name}: settings() misses {sorted(missing)}"
+    try:
+        twin = cls(**settings)
+    except (ConfigError, TypeError) as exc:  # pragma: no cover - reported as failure
+        raise AssertionError(f"{cls.name}: settings() does not rebuild the controller: {exc}")
+    p = ctrl.params_vector()
+    assert p.dtype == np.float64 and p.ndim == 1, f"{cls.name}: params must be a float64 vector"
+    assert np.isfinite(p).all(), f"{cls.name}: params are not finite"
+    np.testing.assert_array_equal(twin.params_vector(), p, err_msg=f"{cls.name}: settings round trip")
+    eta = np.array([-2.0, 5.0, -math.pi / 8])
+    nu = np.zeros(3)
+    x = ctrl.initial_state(eta, nu)
+    assert x.dtype == np.float64 and x.ndim == 1 and np.isfinite(x).all(), \
+        f"{cls.name}: initial state must be a finite float64 vector"
+    for name, sl in ctrl.state_layout().items():
+        assert len(np.arange(x.size)[sl]) > 0, f"{cls.name}: empty state part {name}"
+    ref = np.array([0.0, 0.0, math.atan(4 / 7), 1.0, 4 / 7, 0.0, 0.0, 0.0, 0.0])
+    outs = []
+    for _ in range(2):
+        xs, ps = x.copy(), p.copy()
+        tau = np.full(3, np.nan)
+        diag = np.full(N_DIAG, np.nan)
+        cls.kernel(ps, xs, 0.0, 1e-3, eta, nu, ref, tau, diag)
+        assert np.isfinite(tau).all(), f"{cls.name}: non-finite command {tau}"
+        assert np.isfinite(xs).all(), f"{cls.name}: non-finite state after one step"
+        np.testing.assert_array_equal(ps, p, err_msg=f"{cls.name}: the kernel changed its parameters")
+        outs.append((tau, diag, xs))
+    for a, b in zip(outs[0], outs[1]):
+        np.testing.assert_array_equal(a, b, err_msg=f"{cls.name}: the step is not deterministic")
