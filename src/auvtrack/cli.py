@@ -1,0 +1,331 @@
+"""The ``auvtrack`` command: run one scenario, check the design conditions, reproduce the paper.
+
+Exit status: 0 success; 1 a run diverged, a condition failed or an output could
+not be made; 2 bad input (config error, missing file, bad flag), reported as one
+line on stderr without a traceback.
+"""
+
+from __future__ import annotations
+
+import csv
+import inspect
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from ._validation import ConfigError
+
+__all__ = ["app", "main"]
+
+
+def _cli_error_types() -> tuple:
+    """Typer's usage-error base: its vendored click (typer >= 0.2x) and/or click itself."""
+    types = []
+    if hasattr(typer, "TyperException"):
+        types.append(typer.TyperException)
+    try:
+        import click
+    except ImportError:
+        pass
+    else:
+        types.append(click.ClickException)
+    return tuple(types)
+
+
+def _abort_types() -> tuple:
+    types = [typer.Abort]
+    try:
+        import click
+    except ImportError:
+        pass
+    else:
+        types.append(click.exceptions.Abort)
+    return tuple(types)
+
+HELP = """Simulate trajectory-tracking controllers of an AUV (Li, Wang and Ma 2023).
+
+Without a config file every command uses the paper scenario of Section 4.
+Write a config starting from examples/paper.toml; every key is optional.
+"""
+
+app = typer.Typer(name="auvtrack", help=HELP, no_args_is_help=True, add_completion=False,
+                  pretty_exceptions_enable=False, rich_markup_mode="rich")
+
+stdout = Console(highlight=False)
+stderr = Console(stderr=True, highlight=False)
+
+CONFIG_HELP = ("TOML config file (see examples/paper.toml). Omit it for the paper scenario "
+               "of Section 4.")
+
+
+def _version(value: bool):
+    if value:
+        from . import __version__
+        typer.echo(f"auvtrack {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
+                                       help="Print the version and exit.")):
+    """Simulate trajectory-tracking controllers of an AUV."""
+
+
+def _load(config: Optional[Path]):
+    from .config import default_config, load_config
+    return default_config() if config is None else load_config(config)
+
+
+def _prepare_out(out: Path) -> Path:
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out: {out} exists and is not a directory")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"--out: cannot create {out} ({exc.strerror})") from None
+    if not os.access(out, os.W_OK):
+        raise ConfigError(f"--out: {out} is not writable")
+    return out
+
+
+class _DelayedProgress:
+    """A rich progress bar that appears only once the run has taken ``delay`` seconds."""
+
+    def __init__(self, label: str, delay: float = 1.0, console: Console = stderr):
+        self.label, self.delay, self.console = label, delay, console
+        self.start = time.perf_counter()
+        self.bar = None
+        self.task = None
+
+    def __call__(self, fraction: float) -> None:
+        if self.bar is None:
+            if time.perf_counter() - self.start < self.delay or fraction >= 1.0:
+                return
+            from rich.progress import (BarColumn, Progress, TextColumn, TimeElapsedColumn,
+                                       TimeRemainingColumn)
+            self.bar = Progress(TextColumn("{task.description}"), BarColumn(),
+                                TextColumn("{task.percentage:>3.0f}%"), TimeElapsedColumn(),
+                                TimeRemainingColumn(), console=self.console, transient=True)
+            self.bar.start()
+            self.task = self.bar.add_task(self.label, total=1.0)
+        self.bar.update(self.task, completed=fraction)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+
+
+def _write_metrics(out: Path, summary: dict) -> list[Path]:
+    jpath, cpath = out / "metrics.json", out / "metrics.csv"
+    finite = {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+              for k, v in summary.items()}        # strict JSON: NaN/inf become null
+    jpath.write_text(json.dumps(finite, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    with cpath.open("w", newline="", encoding="utf-8") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(list(summary))
+        writer.writerow(list(summary.values()))
+    return [jpath, cpath]
+
+
+def _iae_or_none(res, t0):
+    from .metrics import iae
+    try:
+        return iae(res, t0)
+    except ConfigError:
+        return None
+
+
+def _fmt(v: float) -> str:
+    return "n/a" if v is None or not math.isfinite(v) else f"{v:.4g}"
+
+
+@app.command()
+def run(
+    config: Optional[Path] = typer.Argument(None, help=CONFIG_HELP, show_default=False,
+                                            metavar="CONFIG.toml"),
+    out: Path = typer.Option(Path("results/run"), "--out", "-o", metavar="DIR",
+                             help="Output folder (created): metrics.json, metrics.csv, "
+                                  "timeseries.npz, timeseries.mat, config.toml and figures."),
+    figures: bool = typer.Option(True, "--figures/--no-figures",
+                                 help="Write the PNG figures (auvtrack.plots.run_figures)."),
+):
+    """Simulate one scenario and write its metrics, time series, resolved config and figures.
+
+    The whole config is validated before any work. A run that diverges still
+    writes its results, prints why and exits with status 1.
+    """
+    from .config import build_scenario, resolved_toml
+    from .metrics import summary as metric_summary
+    from .sim import simulate
+
+    cfg = _load(config)
+    scenario = build_scenario(cfg)
+    out = _prepare_out(out)
+    sim = cfg.simulation
+    stdout.print(f"[bold]{sim.name}[/]: {scenario.controller.name} controller, "
+                 f"{sim.duration:g} s at {sim.time_step:g} s, seed {sim.seed}")
+
+    bar = _DelayedProgress(f"simulating {sim.name}")
+    try:
+        res = simulate(scenario, progress=bar, chunk_seconds=max(sim.duration / 100.0,
+                                                                   sim.time_step))
+    finally:
+        bar.close()
+
+    t0 = cfg.metrics.t0
+    summ = metric_summary(res, t0=t0)
+    if "iae0_x" not in summ and len(res.t) >= 2 and res.t[-1] > 0:
+        # t0 is not before the end: keep the metrics that do not depend on t0
+        summ.update({k: v for k, v in metric_summary(res, t0=0.0).items()
+                     if k.startswith(("iae0_", "saturated_")) or k in ("energy", "z_final")})
+    summ = {"scenario": sim.name, "controller": res.controller, **summ,
+            "message": res.message}
+    written = _write_metrics(out, summ)
+    written.append(res.save_npz(out / "timeseries.npz"))
+    written.append(res.save_mat(out / "timeseries.mat"))
+    cpath = out / "config.toml"
+    cpath.write_text(resolved_toml(cfg), encoding="utf-8")
+    written.append(cpath)
+
+    exit_code = 0
+    if figures:
+        os.environ.setdefault("MPLBACKEND", "Agg")
+        try:
+            from .plots import run_figures
+        except ImportError as exc:
+            stderr.print(f"auvtrack: figures skipped: auvtrack.plots is not available ({exc})")
+            exit_code = 1
+        else:
+            written += list(run_figures(res, out))
+
+    table = Table(title="IAE, eq. (48)", title_justify="left")
+    table.add_column("channel")
+    table.add_column(f"t0 = {t0:g} s", justify="right")
+    table.add_column("t0 = 0 s", justify="right")
+    late, full = _iae_or_none(res, t0), _iae_or_none(res, 0.0)
+    for i, name in enumerate(("x [m s]", "y [m s]", "psi [rad s]")):
+        table.add_row(name, _fmt(None if late is None else late[i]),
+                      _fmt(None if full is None else full[i]))
+    stdout.print(table)
+    if late is None:
+        stdout.print(f"IAE from t0 = {t0:g} s: n/a, the run ends at {res.t[-1]:g} s "
+                     f"(set [metrics] t0 below the duration)", markup=False,
+                     soft_wrap=True)
+    stdout.print(f"wrote {len(written)} files to {out}")
+    if res.status != "ok":
+        stderr.print(f"[bold red]diverged[/]: {res.message}", soft_wrap=True)
+        raise typer.Exit(1)
+    stdout.print(f"status: [green]{res.status}[/] (t = {res.t_stop:g} s)")
+    raise typer.Exit(exit_code)
+
+
+def _fmt_side(values: list[float]) -> str:
+    """One number when every channel agrees, else one per channel."""
+    if all(v == values[0] for v in values):
+        return f"{values[0]:.4g}"
+    return ", ".join(f"{v:.4g}" for v in values)
+
+
+@app.command()
+def check(
+    config: Optional[Path] = typer.Argument(None, help=CONFIG_HELP, show_default=False,
+                                            metavar="CONFIG.toml"),
+):
+    """Check the proposed controller's gains against the paper's stability conditions.
+
+    ESO (Theorem 1): eq. (15) beta1 beta2 > beta3 and A(e) of eq. (12) Hurwitz.
+    Theorem 2: Lambda > I; K_s > (7 + 2 rho^2 + ||Lambda||_F^2)/2 with
+    rho = ||M^-1||_F of the vehicle's nominal inertia; K_chi > 5/2 I; l_a >= l_c^2.
+    Exits 0 when every condition holds, 1 otherwise.
+    """
+    from .conditions import UNCHECKABLE, all_pass, check_conditions
+
+    cfg = _load(config)
+    rows = check_conditions(cfg)
+    table = Table(title=f"Design conditions: {cfg.simulation.name}", title_justify="left")
+    for col, just in (("condition", "left"), ("source", "left"), ("lhs", "right"),
+                      ("", "center"), ("rhs", "right"), ("result", "center")):
+        table.add_column(col, justify=just, no_wrap=col != "source")
+    for r in rows:
+        table.add_row(r["condition"], r["source"], _fmt_side(r["lhs"]), r["relation"],
+                      _fmt_side(r["rhs"]), "[green]PASS[/]" if r["passed"] else "[red]FAIL[/]")
+    stdout.print(table)
+    for r in rows:
+        if r["note"]:
+            stdout.print(f"  {r['id']}: {r['note']}")
+    stdout.print("Not checkable from the gains:")
+    for line in UNCHECKABLE:
+        stdout.print(f"  {line}")
+    failed = [r["id"] for r in rows if not r["passed"]]
+    if all_pass(rows):
+        stdout.print(f"all {len(rows)} conditions hold")
+        raise typer.Exit(0)
+    stdout.print(f"{len(failed)} of {len(rows)} conditions fail: {', '.join(failed)}")
+    raise typer.Exit(1)
+
+
+@app.command()
+def reproduce(
+    out: Path = typer.Option(Path("results"), "--out", "-o", metavar="DIR",
+                             help="Output folder (created): the paper's tables, figures "
+                                  "and report."),
+    duration: float = typer.Option(90.0, "--duration", metavar="SECONDS",
+                                   help="Simulated time of each run, in seconds; the paper's "
+                                        "is 90 s. Shorter runs are for a quick look."),
+    seed: int = typer.Option(0, "--seed", min=0, help="Seed of the sensor noise (Remark 6)."),
+    progress: bool = typer.Option(True, "--progress/--no-progress",
+                                  help="Show a progress bar over the runs."),
+):
+    """Run the paper's experiment (Section 4) and write Tables 1 and 2, the figures and a report."""
+    if not math.isfinite(duration) or duration <= 0:
+        raise ConfigError(f"--duration: must be a positive number of seconds, got {duration}")
+    out = _prepare_out(out)
+    from .experiments import reproduce as _reproduce
+
+    kwargs = {"duration": duration, "progress": progress}
+    if "seed" in inspect.signature(_reproduce).parameters:
+        kwargs["seed"] = seed
+    report = _reproduce(out, **kwargs) or {}
+    files = report.get("files", [])
+    stdout.print(f"wrote {len(files)} files to {out}" if files else f"results in {out}")
+    for line in report.get("findings", [])[:10]:
+        stdout.print(f"  {line}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``auvtrack`` script; returns (and exits with) the status."""
+    try:
+        rv = app(args=argv, prog_name="auvtrack", standalone_mode=False)
+        code = rv if isinstance(rv, int) else 0
+    except ConfigError as exc:
+        stderr.print(f"auvtrack: error: {exc}", markup=False, soft_wrap=True)
+        code = 2
+    except _cli_error_types() as exc:
+        ctx = getattr(exc, "ctx", None)
+        if type(exc).__name__ == "NoArgsIsHelpError" and ctx is not None:
+            stdout.print(ctx.get_help(), markup=False, highlight=False)
+            code = 0
+        else:
+            cmd = ctx.command_path if ctx is not None else "auvtrack"
+            code = getattr(exc, "exit_code", 2)
+            hint = f" (see '{cmd} --help')" if code == 2 else ""
+            stderr.print(f"{cmd}: error: {exc.format_message()}{hint}", markup=False,
+                         soft_wrap=True)
+    except _abort_types():
+        stderr.print("auvtrack: aborted", markup=False)
+        code = 130
+    if argv is None:
+        sys.exit(code)
+    return code
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -1,0 +1,263 @@
+"""The auvtrack command: exit codes, one-line errors, files written by `run`, `check`."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.io
+
+from auvtrack.cli import main
+from auvtrack.config import default_config, load_config, parse_config
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def _run(capsys, *argv):
+    code = main(list(argv))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def _toml(tmp_path, text, name="c.toml"):
+    path = tmp_path / name
+    path.write_text(text)
+    return str(path)
+
+
+# --- bad input: exit 2, one line, no traceback -----------------------------------------
+
+BAD_CONFIGS = [
+    ("[simulation]\ntime_step = -0.001\n", "simulation.time_step: must be positive, got -0.001"),
+    ("[simulation]\nduration = 1.0005\n", "simulation.duration: must be a multiple"),
+    ("[simulation]\nduration = nan\n", "simulation.duration: must be finite"),
+    ("[controller]\nfoo = 1\n", "controller.foo: unknown option for controller 'proposed'"),
+    ("[vehicle]\ntau_max = [80.0, 80.0]\n", "vehicle.tau_max: expected 3 values, got 2"),
+    ("[bogus]\nx = 1\n", "bogus: unknown key"),
+    ("[simulation\n", "invalid TOML"),
+    ("[controller]\nsample_time = 0.0015\n", "controller.sample_time"),
+]
+
+
+@pytest.mark.parametrize("command", ["run", "check"])
+@pytest.mark.parametrize("text, message", BAD_CONFIGS)
+def test_bad_config_exit_2(capsys, tmp_path, command, text, message):
+    args = [command, _toml(tmp_path, text)]
+    if command == "run":
+        args += ["--out", str(tmp_path / "out")]
+    code, out, err = _run(capsys, *args)
+    assert code == 2
+    assert message in err
+    assert len(err.strip().splitlines()) == 1
+    assert "Traceback" not in out + err
+    assert not (tmp_path / "out" / "metrics.json").exists()   # no work done
+
+
+def test_missing_file_exit_2(capsys, tmp_path):
+    code, out, err = _run(capsys, "run", str(tmp_path / "nope.toml"), "--out", str(tmp_path))
+    assert code == 2
+    assert "nope.toml: no such config file" in err
+    assert "Traceback" not in out + err
+
+
+def test_bad_flag_exit_2(capsys):
+    code, out, err = _run(capsys, "run", "--bogus")
+    assert code == 2
+    assert "No such option: --bogus" in err
+    assert len(err.strip().splitlines()) == 1
+    assert "Traceback" not in out + err
+
+
+def test_unknown_command_exit_2(capsys):
+    code, _, err = _run(capsys, "fly")
+    assert code == 2 and "fly" in err
+
+
+def test_out_is_a_file_exit_2(capsys, tmp_path):
+    f = tmp_path / "file"
+    f.write_text("x")
+    code, _, err = _run(capsys, "run", "--out", str(f))
+    assert code == 2 and "--out" in err and "not a directory" in err
+
+
+@pytest.mark.parametrize("value", ["-1", "0", "abc", "nan"])
+def test_reproduce_bad_duration_exit_2(capsys, tmp_path, value):
+    code, out, err = _run(capsys, "reproduce", "--out", str(tmp_path), "--duration", value)
+    assert code == 2
+    assert "--duration" in err
+    assert "Traceback" not in out + err
+
+
+def test_entry_point_subprocess(tmp_path):
+    """The installed script: bad input gives status 2 and no traceback."""
+    bad = _toml(tmp_path, "[simulation]\ntime_step = 0.0\n")
+    exe = Path(sys.executable).with_name("auvtrack")
+    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "auvtrack.cli"]
+    proc = subprocess.run(cmd + ["check", bad], capture_output=True, text=True, timeout=120,
+                          env={**os.environ, "COLUMNS": "200"})
+    assert proc.returncode == 2
+    assert "simulation.time_step: must be positive, got 0.0" in proc.stderr
+    assert "Traceback" not in proc.stdout + proc.stderr
+
+
+# --- help ----------------------------------------------------------------------------
+
+@pytest.mark.parametrize("command, words", [
+    ([], ["run", "check", "reproduce"]),
+    (["run"], ["--out", "--no-figures", "CONFIG.toml"]),
+    (["check"], ["CONFIG.toml", "Theorem 2"]),
+    (["reproduce"], ["--out", "--duration", "SECONDS"]),
+])
+def test_help(capsys, monkeypatch, command, words):
+    monkeypatch.setenv("COLUMNS", "200")
+    code, out, _ = _run(capsys, *command, "--help")
+    assert code == 0
+    for w in words:
+        assert w in out
+
+
+# --- check ---------------------------------------------------------------------------
+
+def test_check_paper_gains(capsys, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "200")
+    code, out, err = _run(capsys, "check")
+    lines = [ln for ln in out.splitlines() if "β1 β2 > β3" in ln]
+    assert lines and "PASS" in lines[0]
+    assert "48" in lines[0] and "16" in lines[0]
+    assert "5.794" in out                       # (7 + 2 rho^2 + ||Lambda||_F^2) / 2
+    assert code == 0 and "all 6 conditions hold" in out
+
+
+def test_check_failing_gains_exit_1(capsys, tmp_path, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "200")
+    path = _toml(tmp_path, "[controller]\neso_beta3 = 60.0\nfeedback_gain = 5.0\n")
+    code, out, _ = _run(capsys, "check", path)
+    assert code == 1
+    line = [ln for ln in out.splitlines() if "β1 β2 > β3" in ln][0]
+    assert "FAIL" in line
+    assert "2 of 6 conditions fail" in out or "3 of 6 conditions fail" in out
+
+
+def test_check_example_file(capsys):
+    code, out, _ = _run(capsys, "check", str(EXAMPLES / "paper.toml"))
+    assert code == 0
+
+
+# --- run -----------------------------------------------------------------------------
+
+def test_run_writes_everything(capsys, tmp_path):
+    cfg = _toml(tmp_path, "[simulation]\nduration = 2.0\n\n[metrics]\nt0 = 1.0\n")
+    out_dir = tmp_path / "out"
+    code, out, err = _run(capsys, "run", cfg, "--out", str(out_dir))
+    assert code == 0, err
+    for name in ("metrics.json", "metrics.csv", "timeseries.npz", "timeseries.mat",
+                 "config.toml"):
+        assert (out_dir / name).is_file(), name
+    assert list(out_dir.glob("*.png")), "no figures"
+
+    n = 2001                                  # 2 s at 1 ms, both ends
+    with np.load(out_dir / "timeseries.npz") as z:
+        assert z["t"].shape == (n,)
+        assert z["eta"].shape == (n, 3) and z["tau"].shape == (n, 3)
+        assert z["t"][-1] == pytest.approx(2.0)
+        meta = json.loads(str(z["meta"]))
+    assert meta["status"] == "ok"
+    mat = scipy.io.loadmat(out_dir / "timeseries.mat")
+    assert mat["eta"].shape == (n, 3)
+    assert mat["t"].size == n
+    assert np.allclose(mat["eta"], np.load(out_dir / "timeseries.npz")["eta"])
+
+    metrics = json.loads((out_dir / "metrics.json").read_text())
+    assert metrics["status"] == "ok" and metrics["t0"] == 1.0
+    assert metrics["iae_x"] > 0 and metrics["iae0_x"] > metrics["iae_x"]
+    with (out_dir / "metrics.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 1
+    assert float(rows[0]["iae_y"]) == pytest.approx(metrics["iae_y"])
+
+    # the resolved config repeats the run
+    written = load_config(out_dir / "config.toml")
+    assert written == parse_config(tomllib.loads(Path(cfg).read_text()))
+    assert written.simulation.duration == 2.0
+    assert "IAE" in out and "status: ok" in out
+
+
+def test_run_no_figures_and_diverged(capsys, tmp_path):
+    cfg = _toml(tmp_path, "[simulation]\nduration = 2.0\ndivergence_bound = 0.5\n")
+    out_dir = tmp_path / "div"
+    code, out, err = _run(capsys, "run", cfg, "--out", str(out_dir), "--no-figures")
+    assert code == 1
+    assert "diverged" in err and "divergence_bound" in err
+    assert "Traceback" not in out + err
+    assert not list(out_dir.glob("*.png"))
+    metrics = json.loads((out_dir / "metrics.json").read_text())
+    assert metrics["status"] == "diverged"
+    assert (out_dir / "timeseries.npz").is_file() and (out_dir / "config.toml").is_file()
+
+
+def test_run_figures_through_plots(capsys, tmp_path, monkeypatch):
+    """run calls auvtrack.plots.run_figures(result, out_dir) and counts its files."""
+    import auvtrack.plots as plots
+
+    calls = []
+
+    def fake(result, out_dir):
+        calls.append((result.status, Path(out_dir)))
+        p = Path(out_dir) / "fake.png"
+        p.write_bytes(b"")
+        return [p]
+
+    monkeypatch.setattr(plots, "run_figures", fake)
+    cfg = _toml(tmp_path, "[simulation]\nduration = 0.5\n")
+    code, out, _ = _run(capsys, "run", cfg, "--out", str(tmp_path / "o"))
+    assert code == 0
+    assert calls == [("ok", tmp_path / "o")]
+    assert "wrote 6 files" in out
+
+
+def test_default_config_used_without_file(monkeypatch, tmp_path, capsys):
+    """`auvtrack run` without a config simulates the paper scenario (checked without running)."""
+    import auvtrack.cli as cli
+
+    seen = {}
+
+    def fake_simulate(scenario, **kw):
+        seen["describe"] = scenario.describe()
+        raise SystemExit(0)
+
+    monkeypatch.setattr("auvtrack.sim.simulate", fake_simulate)
+    with pytest.raises(SystemExit):
+        cli.main(["run", "--out", str(tmp_path)])
+    import auvtrack
+    assert seen["describe"] == auvtrack.scenarios.paper().describe()
+    assert default_config().simulation.duration == 90.0
+
+
+def test_progress_bar_only_after_delay(monkeypatch):
+    import io
+
+    from rich.console import Console
+
+    import auvtrack.cli as cli
+
+    clock = [100.0]
+    monkeypatch.setattr(cli.time, "perf_counter", lambda: clock[0])
+    buf = io.StringIO()
+    bar = cli._DelayedProgress("sim", delay=1.0, console=Console(file=buf, force_terminal=False))
+    bar(0.2)                      # 0 s elapsed: nothing shown
+    assert bar.bar is None
+    clock[0] += 0.5
+    bar(0.5)
+    assert bar.bar is None
+    clock[0] += 1.0               # 1.5 s: the bar appears
+    bar(0.6)
+    assert bar.bar is not None
+    assert bar.bar.tasks[0].completed == pytest.approx(0.6)
+    bar.close()
