@@ -1,4 +1,4 @@
-"""The ``auvtrack`` command: run one scenario, check the design conditions, reproduce the paper.
+"""The ``auvtrack`` command: run one scenario, sweep many, check the design conditions, reproduce the paper.
 
 Exit status: 0 success; 1 a run diverged, a condition failed or an output could
 not be made; 2 bad input (config error, missing file, bad flag), reported as one
@@ -298,6 +298,61 @@ def reproduce(
     stdout.print(f"wrote {len(files)} files to {out}" if files else f"results in {out}")
     for line in report.get("findings", [])[:10]:
         stdout.print(f"  {line}")
+
+
+@app.command()
+def sweep(
+    config: Optional[Path] = typer.Argument(None, metavar="[CONFIG.toml]", help=CONFIG_HELP),
+    set_: list[str] = typer.Option([], "--set", "-s", metavar="SECTION.KEY=V1[,V2...]",
+                                   help="Sweep a config key over values; repeat for a grid "
+                                        "(Cartesian product). Values are TOML: 6, [1,2,3], "
+                                        "true, \"l-orl\" (quotes optional for words). "
+                                        "Example: --set controller.feedback_gain=4,6,8"),
+    seeds: str = typer.Option("0", "--seeds", metavar="N|N-M|N,M,...",
+                              help="Seeds per grid point (Monte Carlo over the sensor noise), "
+                                   "e.g. 0-99."),
+    out: Path = typer.Option(Path("results/sweep"), "--out", "-o", metavar="DIR",
+                             help="Output folder: cases.jsonl and cases.csv, appended as each "
+                                  "case finishes, and summary.csv."),
+    workers: Optional[int] = typer.Option(None, "--workers", "-j", min=1,
+                                          help="Worker processes (default: all CPUs)."),
+    resume: bool = typer.Option(False, "--resume", help="Skip cases already in DIR/cases.jsonl."),
+    metric: str = typer.Option("iae_x", "--metric",
+                               help="Metric summarised per grid point in the printed table "
+                                    "and summary.csv (a column of cases.csv)."),
+):
+    """Run a grid of scenarios and/or many seeds in parallel; write one row of metrics per case."""
+    from .config import read_toml
+    from .sweep import METRIC_COLUMNS, grid_from_sets, parse_seeds, run_sweep
+
+    if metric not in METRIC_COLUMNS:
+        raise ConfigError(f"--metric: expected one of {', '.join(METRIC_COLUMNS)}, got {metric!r}")
+    base = {} if config is None else read_toml(config)
+    grid = grid_from_sets(set_)
+    seed_list = parse_seeds(seeds)
+    out = _prepare_out(out)
+    bar = _DelayedProgress("sweep", delay=0.0)
+    try:
+        result = run_sweep(base, grid=grid, seeds=seed_list, out=out, workers=workers,
+                           resume=resume, progress=lambda k, n: bar(k / n))
+    finally:
+        bar.close()
+    summary = result.aggregate(metric)
+    spath = out / "summary.csv"
+    with spath.open("w", newline="", encoding="utf-8") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(summary[0]))
+        writer.writeheader()
+        writer.writerows(summary)
+    table = Table(title=f"{metric} over {len(seed_list)} seed(s) per grid point")
+    for col in summary[0]:
+        table.add_column(col, justify="right")
+    for row in summary:
+        table.add_row(*(_fmt(v) if isinstance(v, float) else str(v) for v in row.values()))
+    stdout.print(table)
+    stdout.print(f"{len(result.rows)} cases, {result.n_diverged} not ok; rows in "
+                 f"{out / 'cases.csv'}")
+    if result.n_diverged:
+        raise typer.Exit(1)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -445,8 +445,11 @@ def _default_name(cfg: Config) -> str:
     return f"{base}/{cfg.controller.kind}" + ("+noise" if cfg.sensor_noise.enabled else "")
 
 
-def load_config(path) -> Config:
-    """Read and validate a TOML file. Raises :class:`ConfigError` (one line) on any problem."""
+def read_toml(path) -> dict:
+    """Read a TOML file into a plain dict, without validating it.
+
+    Raises :class:`ConfigError` (one line) when the file is missing or not TOML.
+    """
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -459,10 +462,14 @@ def load_config(path) -> Config:
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read ({exc.strerror})") from None
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: invalid TOML: {exc}") from None
-    return parse_config(data)
+
+
+def load_config(path) -> Config:
+    """Read and validate a TOML file. Raises :class:`ConfigError` (one line) on any problem."""
+    return parse_config(read_toml(path))
 
 
 def default_config() -> Config:

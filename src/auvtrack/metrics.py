@@ -74,13 +74,19 @@ def saturation_fraction(res, t0: float = 0.0, *, tol: float = 1e-9) -> np.ndarra
 
 
 def summary(res, t0: float = 10.0) -> dict:
-    """Every metric of this module as a flat dict of floats (keys like ``iae_x``)."""
+    """Every metric of this module as a flat dict of floats (keys like ``iae_x``).
+
+    Metrics from ``t0`` are left out when the run ends before ``t0``; those over
+    the whole run (``iae0_*``, energy, saturation, final error) are always there
+    once the run has two samples.
+    """
     out = {"status": res.status, "t_stop": float(res.t_stop), "t0": float(t0)}
-    if len(res.t) < 2 or res.t[-1] <= t0:
+    if len(res.t) < 2:
         return out
-    for name, fn in (("iae", iae), ("ise", ise), ("itae", itae), ("rms", rms), ("peak", peak)):
-        for label, v in zip(("x", "y", "psi"), fn(res, t0)):
-            out[f"{name}_{label}"] = float(v)
+    if res.t[-1] > t0:
+        for name, fn in (("iae", iae), ("ise", ise), ("itae", itae), ("rms", rms), ("peak", peak)):
+            for label, v in zip(("x", "y", "psi"), fn(res, t0)):
+                out[f"{name}_{label}"] = float(v)
     for label, v in zip(("x", "y", "psi"), iae(res, 0.0)):
         out[f"iae0_{label}"] = float(v)
     out["energy"] = control_energy(res, 0.0)

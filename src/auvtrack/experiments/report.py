@@ -1,0 +1,334 @@
+"""The reproduction report: Markdown and one self-contained HTML page.
+
+The report is built as a list of blocks (headings, paragraphs, lists, tables,
+figures) rendered twice, so the two files say the same thing. Every number in
+it comes from the run records, the controllers' ``settings()`` and the
+scenario's ``describe()``; nothing is typed in by hand.
+"""
+
+from __future__ import annotations
+
+import base64
+import datetime as _dt
+import html
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..controllers import CONTROLLERS
+from ..scenarios import paper_noise
+from ..vehicles import paper_auv
+from .paper import (CHANNELS, EXTRA_COLUMNS, IAE_T0, REDUCTION_COLUMNS, RUNS, TABLE1_COLUMNS,
+                    fmt)
+
+DAMPING_BASIS = ("1", "|u|", "|v|", "|r|", "u²", "v²", "r²")
+DISTURBANCE_BASIS = ("1", "u", "v", "r", "u²", "v²", "r²", "u³", "v³", "r³", "sin u", "sin v",
+                     "sin r")
+
+DESCRIPTIONS = {
+    "proposed": (
+        "The paper's controller: filter error s = η̇_e + Λ η_e (eqs. 4, 8), an extended state "
+        "observer for the lumped unknown dynamics f (eq. 10), a critic (eq. 28, update 34) "
+        "and an actor (eq. 29, update 35) over the filter error, the adaptive inertia "
+        "estimate M̂ (eq. 38), the inverse transformation (eq. 37) and the auxiliary "
+        "saturation system χ (eqs. 40, 41), giving the force of eq. 42. It uses no model "
+        "information."),
+    "l-orl": (
+        "Reconstruction (the paper cites ref. [15] but prints no law): linearisation-based "
+        "optimal RL. Position and velocity errors are stacked into X = [e; ė] ∈ R⁶; with "
+        "the nominal inertia the error dynamics are feedback-linearised to Ẋ = AX + Bv, "
+        "v = −BᵀPX − ½BᵀŴ_aᵀS(X) with P from the continuous algebraic Riccati equation, "
+        "simplified critic/actor weight laws over the 6-dimensional X, and an RBF "
+        "identifier for the rest of the dynamics. Q is chosen so that the LQR gains equal "
+        "the proposed controller's linear gains (DESIGN §4)."),
+    "b-orl": (
+        "Reconstruction (the paper cites ref. [21], Wen et al. 2019, but prints no law): "
+        "optimised backstepping. Two backstepping steps on the transformed model, each "
+        "with its own actor-critic pair (four networks): a virtual velocity from the "
+        "position error, then the intermediate control from the velocity error, the "
+        "simplified critic/actor laws of that family, the nominal inertia to map it to "
+        "forces, and an RBF identifier for the unknown dynamics. Gains give the same "
+        "linear bandwidth as the proposed K_s s term (DESIGN §4)."),
+    "pid": (
+        "Classical baseline (not in the paper): PID on the pose error with anti-windup, "
+        "same limits and scenario; gives the RL results context."),
+    "backstepping": (
+        "Classical baseline (not in the paper): model-based backstepping, same limits and "
+        "scenario; gives the RL results context."),
+}
+
+# The open points of DESIGN.md §3: (open point, settings keys of the proposed controller, why)
+OPEN_POINTS = (
+    ("basis φ(s)", ("n_neurons", "rbf_low", "rbf_high", "rbf_width"),
+     "12 Gaussian RBFs with centres c_j·[1,1,1], c_j evenly spaced on [low, high]: "
+     "the usual choice in this family of papers"),
+    ("initial inertia estimate M̂(0)", ("initial_inertia",),
+     "an order-of-magnitude guess that needs no model"),
+    ("κ in eq. 41", ("aux_threshold",), "\"a small constant\""),
+    ("eq. 41 when ‖χ‖ < κ", ("aux_below_threshold",),
+     "as printed, χ would stay at 0 forever; 'start' uses χ̇ = −K_χ χ + 2Δδ so saturation "
+     "can start it"),
+    ("integration of eq. 41", ("aux_update",), "stable at the 1 ms step with K_χ = 30"),
+    ("exploration signal n(t)", ("exploration",),
+     "the printed signal has two components: added to surge and sway, yaw none, whole run"),
+    ("velocity used in s", ("velocity_source",),
+     "AUVs measure velocity (DVL); 'observer' gives output feedback"),
+    ("Q of the cost", ("q_eigenvalue",), "Remark 7: Q = I, so λ(Q) = 1"),
+)
+
+
+# --------------------------------------------------------------------------- blocks
+def _vehicle_lines(veh) -> list[str]:
+    lines = [f"name: {veh.name}",
+             "inertia M = diag(" + ", ".join(fmt(m, 6) for m in veh.mass) + ") [kg, kg, kg m²]"]
+    for i in range(3):
+        for j in range(3):
+            coef = veh.damping[i, j]
+            if np.any(coef != 0):
+                terms = " + ".join(f"{fmt(c, 6)}·{b}" if b != "1" else fmt(c, 6)
+                                   for c, b in zip(coef, DAMPING_BASIS) if c != 0)
+                lines.append(f"d{i + 1}{j + 1} = {terms.replace('+ -', '− ')}")
+    dist = []
+    for i, name in enumerate(("surge", "sway", "yaw")):
+        coef = veh.disturbance[i]
+        terms = " + ".join(f"{fmt(c, 6)}·{b}" if b != "1" else fmt(c, 6)
+                           for c, b in zip(coef, DISTURBANCE_BASIS) if c != 0) or "0"
+        dist.append(f"{name}: {terms.replace('+ -', '− ')}")
+    lines.append("disturbance d(ν): " + "; ".join(dist))
+    lines.append("input limits τ_max = [" + ", ".join(fmt(v) for v in veh.tau_max)
+                 + "] [N, N, N m] (eq. 2)")
+    return lines
+
+
+def _kv_rows(d: dict, prefix="") -> list[list[str]]:
+    rows = []
+    for k, v in d.items():
+        if isinstance(v, dict):
+            rows += _kv_rows(v, prefix=f"{prefix}{k}.")
+        elif isinstance(v, (list, tuple)):
+            rows.append([f"{prefix}{k}", "[" + ", ".join(fmt(x) if not isinstance(x, str)
+                                                         else x for x in v) + "]"])
+        else:
+            rows.append([f"{prefix}{k}", fmt(v) if not isinstance(v, str) else v])
+    return rows
+
+
+def _table_block(rows: list[dict], columns) -> tuple:
+    return ("table", [h for _, h in columns], [[fmt(r.get(k)) for k, _ in columns]
+                                                for r in rows])
+
+
+def build_blocks(*, tables, records, findings, figures, timing, duration, seed) -> list[tuple]:
+    """The report as blocks: ("h1"|"h2"|"h3"|"p", text), ("ul", items),
+    ("table", header, rows), ("img", path, caption)."""
+    import auvtrack
+
+    B: list[tuple] = []
+    now = _dt.datetime.now().strftime("%Y-%m-%d %H:%M")
+    B.append(("h1", "Reproduction of Li, Wang and Ma (2023), Section 4"))
+    B.append(("p", f"Generated by auvtrack {auvtrack.__version__} on {now}. Duration "
+                   f"{fmt(duration)} s per run, seed {seed}, IAE from t0 = {fmt(timing['t0'])} s "
+                   f"(eq. 48). Simulation wall time {timing['simulation_s']:.1f} s, total "
+                   f"{timing['total_s']:.1f} s. Controllers registered: "
+                   f"{', '.join(sorted(CONTROLLERS))}."))
+
+    B.append(("h2", "Where our results agree with the paper, and where they do not"))
+    B.append(("ul", list(findings)))
+
+    # ---- setup
+    base = next((r for r in records.values() if r["status"] == "ok" and r["settings"]), None)
+    B.append(("h2", "Setup"))
+    veh = paper_auv()
+    B.append(("h3", "Vehicle (eq. 1, Section 4)"))
+    B.append(("ul", _vehicle_lines(veh)))
+    if base is not None:
+        s = base["settings"]
+        ref = s["reference"]
+        B.append(("h3", "Scenario"))
+        items = [
+            "reference: " + ref.get("kind", "?") + " — " + ", ".join(
+                f"{k} = {fmt(v)}" for k, v in ref.items() if k != "kind")
+            + " (x_d = speed·t, y_d = amplitude·sin(t/period), ψ_d = path tangent heading)",
+            "initial pose η(0) = [" + ", ".join(fmt(v) for v in s["initial_position"])
+            + "] [m, m, rad]; initial velocity ν(0) = ["
+            + ", ".join(fmt(v) for v in s["initial_velocity"]) + "]",
+            "input limits τ_max = [" + ", ".join(fmt(v) for v in s["tau_max"]) + "]",
+            f"plant integrator: RK4 with step {fmt(s['time_step'])} s; controller sample time "
+            f"{fmt(s['controller'].get('sample_time', s['time_step']))} s (zero-order hold)",
+            f"duration {fmt(s['duration'])} s; a run stops as diverged beyond "
+            f"{fmt(s['divergence_bound'])} (position error or velocity)",
+        ]
+        noisy = next((r for r in records.values() if r["noise"] and r["settings"]), None)
+        if noisy is not None and noisy["settings"].get("sensor_noise"):
+            n = noisy["settings"]["sensor_noise"]
+            items.append(
+                f"sensor noise (Remark 6, Table 2 runs): Gaussian on η for {fmt(n['start'])} < t "
+                f"< {fmt(n['stop'])} s, std [" + ", ".join(fmt(v) for v in n["eta_std"])
+                + "] [m, m, rad], on ν [" + ", ".join(fmt(v) for v in n["nu_std"])
+                + f"], seed {noisy['seed']}")
+        B.append(("ul", items))
+
+    # ---- defaults
+    B.append(("h2", "Defaults where the paper is silent"))
+    B.append(("p", "Each open point is a named option of the code; the values below are read "
+                   "from the proposed controller's settings() in this run (DESIGN.md §3)."))
+    prop = records.get("proposed", {}).get("settings", {}).get("controller", {})
+    rows = []
+    for point, keys, why in OPEN_POINTS:
+        val = "; ".join(f"{k} = {_kv_rows({k: prop[k]})[0][1]}" for k in keys if k in prop)
+        rows.append([point, val or "—", why])
+    sn = paper_noise()
+    rows.append(["sensor noise magnitude (Remark 6)",
+                 "eta_std = [" + ", ".join(fmt(v) for v in sn.eta_std) + f"], window "
+                 f"{fmt(sn.start)}–{fmt(sn.stop)} s", "magnitude not given in the paper"])
+    rows.append(["IAE start t0 (eq. 48)", f"{fmt(IAE_T0)} s (t0 = 0 in the extra table)",
+                 "\"t0 represents the adjustment time\""])
+    if base is not None:
+        rows.append(["time step", f"{fmt(base['settings']['time_step'])} s (plant and "
+                                  "controller)", "fine enough for the ESO and the weights"])
+    rows.append(["ESO input δ_m (eq. 10)", "intermediate law δ_m of eq. 29, previous sample",
+                 "the only δ_m the controller knows"])
+    B.append(("table", ["open point", "value used", "why"], rows))
+
+    # ---- controllers
+    B.append(("h2", "Controllers"))
+    B.append(("p", "L-ORL and B-ORL are reconstructions: the paper names them and cites their "
+                   "sources but prints no laws or gains. The classical baselines are ours. "
+                   "All share the vehicle, reference, initial state, saturation limits and "
+                   "time step."))
+    seen = set()
+    for spec in RUNS:
+        rec = records.get(spec.name)
+        if rec is None or spec.noise or (spec.controller in seen and spec.group != "matched"):
+            continue
+        seen.add(spec.controller)
+        B.append(("h3", rec["label"]))
+        if spec.group != "matched":
+            B.append(("p", DESCRIPTIONS.get(spec.controller, "No description.")))
+        else:
+            B.append(("p", "The proposed controller with its inertia estimate started from the "
+                           "vehicle's nominal inertia (options: " + ", ".join(
+                               f"{k} = {v}" for k, v in spec.options.items())
+                           + "), i.e. the model information L-ORL and B-ORL receive."))
+        if rec["status"] in ("unavailable", "error"):
+            B.append(("p", f"Not run: {rec['message']}"))
+            continue
+        ctrl = dict(rec["settings"].get("controller", {}))
+        if spec.group == "matched":
+            ctrl = {k: v for k, v in ctrl.items() if prop.get(k) != v}
+            B.append(("p", "Settings that differ from the default proposed run:"))
+        B.append(("table", ["setting", "value"], _kv_rows(ctrl)))
+
+    # ---- tables
+    B.append(("h2", "Table 1: IAE without noise"))
+    B.append(("p", f"IAE of eq. (48) from t0 = {fmt(timing['t0'])} s to the end, per channel; "
+                   "ratio = ours / paper. The last row (information-matched) has no paper "
+                   "value."))
+    B.append(_table_block(tables["table1"], TABLE1_COLUMNS))
+    B.append(("h2", "Table 2: IAE with sensor noise (Remark 6)"))
+    B.append(_table_block(tables["table2"], TABLE1_COLUMNS))
+    B.append(("h2", "IAE reductions claimed in Section 4"))
+    B.append(("p", "The paper's percentages are (IAE_other − IAE_proposed) / IAE_proposed "
+                   "(e.g. (2.237 − 1.547) / 1.547 = 44.6 %); the column 'paper Table 1 by "
+                   "formula' recomputes them from its Table 1, 'ours' from our Table 1. The "
+                   "last two columns give the usual reduction relative to the other "
+                   "controller, (IAE_other − IAE_proposed) / IAE_other."))
+    B.append(_table_block(tables["reductions"], REDUCTION_COLUMNS))
+    B.append(("h2", "All controllers, all metrics"))
+    B.append(("p", f"iae_* from t0 = {fmt(timing['t0'])} s, iae0_* from 0 s, ise (squared "
+                   "error integral), rms, peak |error| over [t0, end]; energy = ∫‖τ‖² dt of "
+                   "the applied input from 0 s; saturated_* = fraction of samples where the "
+                   "command exceeds the limit; wall = wall-clock time of the run (includes "
+                   "compilation for the first run of each controller in a cold process)."))
+    B.append(_table_block(tables["table_extra"], EXTRA_COLUMNS))
+
+    # ---- figures
+    B.append(("h2", "Figures"))
+    for path in figures:
+        B.append(("img", Path(path), Path(path).stem.replace("_", " ")))
+
+    # ---- runs
+    B.append(("h2", "Runs"))
+    rows = [[r["name"], r["status"], fmt(r["t_stop"]), fmt(r["wall_time_s"]),
+             r["message"] or ""] for r in records.values()]
+    B.append(("table", ["run", "status", "t_stop [s]", "wall [s]", "message"], rows))
+    B.append(("p", "Each run's metrics and settings are in runs/<name>.json."))
+    return B
+
+
+# --------------------------------------------------------------------------- renderers
+def _md(blocks) -> str:
+    out = []
+    for b in blocks:
+        kind = b[0]
+        if kind in ("h1", "h2", "h3"):
+            out.append("#" * int(kind[1]) + " " + b[1])
+        elif kind == "p":
+            out.append(b[1])
+        elif kind == "ul":
+            out.append("\n".join(f"- {x}" for x in b[1]))
+        elif kind == "table":
+            header, rows = b[1], b[2]
+            esc = [[str(c).replace("|", "\\|") for c in r] for r in rows]
+            out.append("\n".join(["| " + " | ".join(header) + " |",
+                                  "|" + "|".join("---" for _ in header) + "|",
+                                  *("| " + " | ".join(r) + " |" for r in esc)]))
+        elif kind == "img":
+            out.append(f"![{b[2]}]({b[1].name})")
+    return "\n\n".join(out) + "\n"
+
+
+CSS = """
+body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;max-width:1100px;
+margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
+h1{font-size:1.6em;border-bottom:2px solid #333}h2{margin-top:1.6em;border-bottom:1px solid #ccc}
+table{border-collapse:collapse;margin:.8em 0;font-size:.85em;display:block;overflow-x:auto}
+th,td{border:1px solid #ccc;padding:3px 7px;text-align:right;white-space:nowrap}
+th{background:#f0f0f0}td:first-child,th:first-child{text-align:left}
+figure{margin:1.2em 0}figure img{max-width:100%;border:1px solid #ddd}
+figcaption{font-size:.9em;color:#555}li{margin:.3em 0}
+"""
+
+
+def _html(blocks, title) -> str:
+    out = ["<!DOCTYPE html>", "<html lang=\"en\"><head><meta charset=\"utf-8\">",
+           f"<title>{html.escape(title)}</title><style>{CSS}</style></head><body>"]
+    for b in blocks:
+        kind = b[0]
+        if kind in ("h1", "h2", "h3"):
+            out.append(f"<{kind}>{html.escape(b[1])}</{kind}>")
+        elif kind == "p":
+            out.append(f"<p>{html.escape(b[1])}</p>")
+        elif kind == "ul":
+            out.append("<ul>" + "".join(f"<li>{html.escape(x)}</li>" for x in b[1]) + "</ul>")
+        elif kind == "table":
+            head = "".join(f"<th>{html.escape(h)}</th>" for h in b[1])
+            rows = "".join("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in r)
+                           + "</tr>" for r in b[2])
+            out.append(f"<table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>")
+        elif kind == "img":
+            data = base64.b64encode(Path(b[1]).read_bytes()).decode("ascii")
+            out.append(f"<figure><img alt=\"{html.escape(b[2])}\" "
+                       f"src=\"data:image/png;base64,{data}\"><figcaption>"
+                       f"{html.escape(b[2])}</figcaption></figure>")
+    out.append("</body></html>")
+    return "\n".join(out)
+
+
+def write_report(out: Path, *, tables, markdown_tables, records, findings, figures, timing,
+                 duration, seed, start) -> list[Path]:
+    """Write ``report.md`` and ``report.html`` into ``out``; return their paths."""
+    import time
+
+    timing = dict(timing)
+    timing["total_s"] = time.perf_counter() - start
+    blocks = build_blocks(tables=tables, records=records, findings=findings, figures=figures,
+                          timing=timing, duration=duration, seed=seed)
+    md_path, html_path = out / "report.md", out / "report.html"
+    md_path.write_text(_md(blocks))
+    html_path.write_text(_html(blocks, "auvtrack: reproduction of Li, Wang and Ma (2023)"))
+    return [md_path, html_path]
+
+
+__all__ = ["write_report", "build_blocks"]

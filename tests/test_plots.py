@@ -1,0 +1,89 @@
+"""Figures: run_figures writes PNGs; paper figures are labelled; helpers are exact."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+
+from auvtrack import plots
+from auvtrack.scenarios import paper
+from auvtrack.sim import simulate
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def short_run():
+    return simulate(paper("proposed", duration=3.0))
+
+
+def test_run_figures_writes_pngs(short_run, tmp_path):
+    paths = plots.run_figures(short_run, tmp_path)
+    names = {p.stem for p in paths}
+    assert {"path", "tracking_errors", "error_derivatives", "comprehensive_error", "velocities",
+            "inputs", "weight_norms", "cost", "bellman_error"} <= names
+    for p in paths:
+        assert p.parent == tmp_path
+        data = p.read_bytes()
+        assert data[:8] == PNG_MAGIC
+        assert 5_000 < len(data) < 400_000  # drawn, and small at ~110 dpi
+
+
+def test_run_figures_skips_all_nan_signals(short_run, tmp_path):
+    nan = np.full_like(short_run.wa_norm, np.nan)
+    res = dataclasses.replace(short_run, wa_norm=nan, wc_norm=nan, J_hat=nan, e_c=nan,
+                              controller="pid")
+    names = {p.stem for p in plots.run_figures(res, tmp_path)}
+    assert "weight_norms" not in names and "cost" not in names and "bellman_error" not in names
+    assert "tracking_errors" in names and "inputs" in names
+
+
+def test_desired_body_velocity_is_tangent_speed(short_run):
+    nud = plots.desired_body_velocity(short_run)
+    speed = np.hypot(short_run.eta_d_dot[:, 0], short_run.eta_d_dot[:, 1])
+    # psi_d is the tangent heading of the paper's path: no sway, surge = path speed
+    np.testing.assert_allclose(nud[:, 0], speed, rtol=1e-9)
+    np.testing.assert_allclose(nud[:, 1], 0.0, atol=1e-9)
+    np.testing.assert_allclose(nud[:, 2], short_run.eta_d_dot[:, 2])
+    # at t = 0: x_d' = 1, y_d' = 4/7
+    assert nud[0, 0] == pytest.approx(np.hypot(1.0, 4.0 / 7.0))
+
+
+def test_thin_keeps_extremes():
+    t = np.linspace(0.0, 10.0, 100_001)
+    y = np.sin(t)
+    y[54_321] = 7.0
+    tt, yy = plots._thin(t, y, max_points=1000)
+    assert len(tt) <= 1100
+    assert yy.max() == 7.0 and yy.min() == pytest.approx(-1.0, abs=1e-6)
+    assert np.all(np.diff(tt) >= 0)
+
+
+def test_paper_figures_have_titles_and_units(short_run, tmp_path):
+    res = {"Proposed": short_run}
+    figs = [plots.fig02_trajectories(res), plots.fig03_tracking_errors(res),
+            plots.fig04_error_derivatives(res), plots.fig05_comprehensive_error(res),
+            plots.fig06_velocities(short_run), plots.fig07_control_input(short_run),
+            plots.fig08_weight_norms(short_run), plots.fig09_cost(short_run),
+            plots.fig10_bellman_error(short_run), plots.fig11_noise_z(res)]
+    for i, fig in enumerate(figs, start=2):
+        assert isinstance(fig, Figure)
+        assert fig._suptitle.get_text().startswith(f"Fig. {i}:")
+        assert "[" in fig.axes[0].get_ylabel()
+        assert any("[" in a.get_xlabel() for a in fig.axes)  # t [s] or x [m]
+        plots.plt.close(fig)
+    paths = plots.paper_figures(res, res, tmp_path)
+    assert [p.name[:5] for p in paths] == [f"fig{i:02d}" for i in range(2, 12)]
+
+
+def test_input_figure_draws_limits(short_run):
+    fig = plots.inputs_figure(short_run)
+    ax = fig.axes[0]
+    levels = sorted({round(float(l.get_ydata()[0]), 6) for l in ax.get_lines()
+                     if l.get_linestyle() == "--"})
+    assert levels == [-80.0, 80.0]
+    yaw = [a for a in fig.axes if "psi" in a.get_ylabel()][0]
+    levels = sorted({round(float(l.get_ydata()[0]), 6) for l in yaw.get_lines()
+                     if l.get_linestyle() == "--"})
+    assert levels == [-5.0, 5.0]

@@ -1,0 +1,85 @@
+import json
+import math
+
+import pytest
+
+from auvtrack import ConfigError
+from auvtrack.cli import main
+from auvtrack.sweep import expand, parse_seeds, parse_set, run_sweep
+
+BASE = {"simulation": {"duration": 4.0}}
+
+
+def test_parse_helpers():
+    assert parse_set("controller.feedback_gain=4,6,8") == ("controller.feedback_gain", [4, 6, 8])
+    assert parse_set("initial.position=[0,1],[2.5,3]") == ("initial.position",
+                                                           [[0, 1], [2.5, 3]])
+    assert parse_set("controller.kind=proposed,l-orl")[1] == ["proposed", "l-orl"]
+    assert parse_seeds("0-3,7") == [0, 1, 2, 3, 7]
+    with pytest.raises(ConfigError, match="--seeds"):
+        parse_seeds("a-b")
+    with pytest.raises(ConfigError, match="--set"):
+        parse_set("feedback_gain=4")
+
+
+def test_expand_is_the_cartesian_product_and_validates_first():
+    cases = expand(BASE, {"controller.feedback_gain": [4.0, 6.0],
+                          "sensor_noise.enabled": [False, True]}, seeds=[0, 1, 2])
+    assert len(cases) == 12
+    assert cases[5].overrides == {"controller.feedback_gain": 4.0, "sensor_noise.enabled": True,
+                                  "seed": 2}
+    assert cases[5].config["simulation"] == {"duration": 4.0, "seed": 2}
+    with pytest.raises(ConfigError, match=r"case 1 \(controller.feedback_gain=-1.0\)"):
+        expand(BASE, {"controller.feedback_gain": [4.0, -1.0]})
+
+
+def test_sweep_writes_rows_as_it_goes_and_resumes(tmp_path):
+    grid = {"controller.feedback_gain": [4.0, 6.0]}
+    res = run_sweep(BASE, grid=grid, seeds=[0, 1], out=tmp_path, workers=1)
+    assert [r["status"] for r in res.rows] == ["ok"] * 4
+    lines = (tmp_path / "cases.jsonl").read_text().splitlines()
+    assert len(lines) == 4
+    assert (tmp_path / "cases.csv").read_text().count("\n") == 5
+    # a higher gain tracks better over the same 4 s
+    by_gain = {r["controller.feedback_gain"]: r["iae0_x"] for r in res.rows}
+    assert by_gain[6.0] < by_gain[4.0]
+    # interrupt: drop the last two rows, resume runs only those
+    (tmp_path / "cases.jsonl").write_text("\n".join(lines[:2]) + "\n")
+    seen = []
+    again = run_sweep(BASE, grid=grid, seeds=[0, 1], out=tmp_path, workers=1, resume=True,
+                      progress=lambda k, n: seen.append(k))
+    assert seen == [3, 4]
+    assert [r["iae0_x"] for r in again.rows] == [r["iae0_x"] for r in res.rows]
+
+
+def test_noise_seeds_differ_and_divergence_is_recorded(tmp_path):
+    base = {"simulation": {"duration": 56.0}, "sensor_noise": {"enabled": True}}
+    res = run_sweep(base, seeds=[0, 1], workers=1)
+    assert res.rows[0]["iae_x"] != res.rows[1]["iae_x"]
+    bad = {"simulation": {"duration": 5.0, "time_step": 0.05},
+           "controller": {"feedback_gain": 600.0}, "vehicle": {"tau_max": [1e9, 1e9, 1e9]}}
+    out = run_sweep(bad, grid={"controller.feedback_gain": [600.0, 6.0]}, workers=1)
+    assert out.rows[0]["status"] == "diverged" and out.rows[0]["t_stop"] < 5.0
+    assert out.n_diverged == 1
+    agg = out.aggregate("iae0_x")
+    assert agg[0]["ok"] == 0 and math.isnan(agg[0]["iae0_x_mean"])
+
+
+@pytest.mark.slow
+def test_parallel_workers_give_the_serial_numbers(tmp_path):
+    grid = {"controller.feedback_gain": [5.0, 6.0]}
+    serial = run_sweep(BASE, grid=grid, workers=1)
+    para = run_sweep(BASE, grid=grid, workers=2, out=tmp_path)
+    assert [r["iae0_y"] for r in para.rows] == [r["iae0_y"] for r in serial.rows]
+    assert json.loads((tmp_path / "sweep.json").read_text())["grid"] == grid
+
+
+def test_cli_sweep(tmp_path, capsys):
+    code = main(["sweep", "--set", "simulation.duration=3.0", "--set",
+                 "controller.feedback_gain=5,6", "--seeds", "0", "-j", "1", "--out",
+                 str(tmp_path)])
+    assert code == 0
+    assert (tmp_path / "summary.csv").read_text().splitlines()[0].startswith(
+        "simulation.duration,controller.feedback_gain,runs,ok,iae_x_mean")
+    assert main(["sweep", "--set", "controller.nope=1", "--out", str(tmp_path)]) == 2
+    assert "controller.nope" in capsys.readouterr().err
