@@ -1,12 +1,20 @@
 """Controllers: the proposed filter-error ORL controller and the baselines."""
 
 from .._validation import ConfigError
+from .backstepping import BacksteppingController
 from .base import DIAG_SLOTS, N_DIAG, Controller
+from .borl import BORLController
+from .lorl import LORLController
+from .pid import PIDController
 from .proposed import ProposedController
 from .rbf import GaussianBasis
 
 CONTROLLERS: dict[str, type[Controller]] = {
     "proposed": ProposedController,
+    "b-orl": BORLController,
+    "l-orl": LORLController,
+    "pid": PIDController,
+    "backstepping": BacksteppingController,
 }
 
 
@@ -20,5 +28,6 @@ def make_controller(kind: str, **options) -> Controller:
         raise ConfigError(f"controller ({kind}): {exc}") from None
 
 
-__all__ = ["Controller", "ProposedController", "GaussianBasis", "CONTROLLERS",
+__all__ = ["Controller", "ProposedController", "BORLController", "LORLController",
+           "PIDController", "BacksteppingController", "GaussianBasis", "CONTROLLERS",
            "make_controller", "DIAG_SLOTS", "N_DIAG"]

@@ -129,7 +129,7 @@ def _row(vp, i, u, v, r, au, av, ar, u2, v2, r2):
     return dnu + di
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def rates(vp, psi, u, v, r, t0, t1, t2):
     """Eq. (1) on scalars: returns (x_dot, y_dot, psi_dot, u_dot, v_dot, r_dot).
 

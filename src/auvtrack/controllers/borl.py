@@ -1,0 +1,344 @@
+"""B-ORL: optimized backstepping with two actor-critic pairs (Wen, Ge, Chen, Tu and Wang,
+"Adaptive tracking control of surface vessel using optimized backstepping technique",
+IEEE Trans. Cybernetics 49(9), 2019), the paper's ref. [21].
+
+The paper names this baseline but does not print its law; this is the
+reconstruction of DESIGN.md section 4 on the transformed model (eq. 7),
+eta' = omega, omega' = f(xi) + delta_m:
+
+* step 1: z1 = eta - eta_d, virtual velocity alpha = eta_d' - gamma1 z1 - 1/2 W_a1^T S1(z1);
+* step 2: z2 = omega - alpha, intermediate control
+  delta_m = -z1 - gamma2 z2 - 1/2 W_a2^T S2(Z2) - f_hat + alpha', Z2 = [z1; z2];
+* applied force delta = M_nom R^T delta_m (nominal inertia);
+* simplified critic/actor laws for both pairs, RBF identifier for f driven by z2.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .._numerics import wrap_angle
+from .._validation import choice, scalar, vector
+from ..vehicles.dynamics import N_VEHICLE_PARAMS
+from .base import Controller
+from .identifier import (PAPER_INERTIA, actor_critic_column, actor_critic_update, flag,
+                         gaussian_basis, identifier_basis, identifier_update, known_dynamics,
+                         net_output,
+                         nominal_vehicle_params, sum_squares)
+from .rbf import GaussianBasis
+
+# --- parameter vector layout ------------------------------------------------
+P_G1 = 0            # gamma1, virtual control gain (step 1)
+P_G2 = 1            # gamma2, control gain (step 2)
+P_GC1 = 2           # critic rate gamma_c1
+P_GA1 = 3           # actor rate gamma_a1
+P_GC2 = 4           # critic rate gamma_c2
+P_GA2 = 5           # actor rate gamma_a2
+P_GF = 6            # identifier gain Gamma
+P_SIGMA = 7         # identifier leakage sigma
+P_M = 8             # (3) nominal inertia diag(M_nom)
+P_MINV = 11         # (3) 1 / diag(M_nom)
+P_ID = 14           # 1: identifier on
+P_MODEL = 15        # 1: nominal C nu + D nu known
+P_ROT = 16          # 1: kinematic term R_dot nu known
+P_ADOT = 17         # 1: analytic alpha_dot; 0: left to the identifier
+P_WIDTH = 18        # RBF width of S1, S2
+P_FWIDTH = 19       # RBF width of S_f
+P_N = 20            # neurons per actor/critic network
+P_NF = 21           # identifier neurons
+P_VP = 22           # (N_VEHICLE_PARAMS) nominal vehicle, vehicles.dynamics.pack layout
+P_CENTRES = P_VP + N_VEHICLE_PARAMS   # (N) centres of S1, S2, then (NF) centres of S_f
+
+
+@njit(cache=True)
+def borl_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
+    """One sample of B-ORL; see :class:`BORLController`. State layout:
+    [W_c1, W_a1, W_c2, W_a2] (each N x 3) then W_f (NF x 3), all row major."""
+    n = int(p[P_N])
+    nf = int(p[P_NF])
+    centres = p[P_CENTRES:P_CENTRES + n]
+    fcentres = p[P_CENTRES + n:P_CENTRES + n + nf]
+    oc1 = 0
+    oa1 = 3 * n
+    oc2 = 6 * n
+    oa2 = 9 * n
+    of = 12 * n
+    g1 = p[P_G1]
+    g2 = p[P_G2]
+    width = p[P_WIDTH]
+    psi = eta_m[2]
+    cp = math.cos(psi)
+    sp = math.sin(psi)
+
+    # one scratch allocation per sample, sliced into the working vectors
+    work = np.empty(12 + 3 * n + nf)
+    zz = work[0:6]                  # Z2 = [z1; z2]
+    zd1 = work[6:9]                 # z1' = omega - eta_d'
+    fk = work[9:12]                 # known part of f, inertial frame
+    phi1 = work[12:12 + n]
+    phi2 = work[12 + n:12 + 2 * n]
+    dphi1 = work[12 + 2 * n:12 + 3 * n]   # S1_j' = grad S1_j . z1'
+    phif = work[12 + 3 * n:12 + 3 * n + nf]
+
+    # eq. (6): omega = R(psi) nu from the measured velocity
+    om0 = cp * nu_m[0] - sp * nu_m[1]
+    om1 = sp * nu_m[0] + cp * nu_m[1]
+    om2 = nu_m[2]
+    # Wen et al. (2019) step 1 / DESIGN.md §4: z1 = eta - eta_d (yaw wrapped, DESIGN §2)
+    for i in range(3):
+        zz[i] = eta_m[i] - ref[i]
+    zz[2] = wrap_angle(zz[2])
+    zd1[0] = om0 - ref[3]
+    zd1[1] = om1 - ref[4]
+    zd1[2] = om2 - ref[5]
+    ss1 = gaussian_basis(zz, 3, centres, width, phi1)
+    # Wen et al. (2019) step 1 / DESIGN.md §4: alpha = eta_d' - gamma1 z1 - 1/2 W_a1^T S1(z1)
+    a0 = ref[3] - g1 * zz[0] - 0.5 * net_output(x, oa1, n, 3, phi1, 0)
+    a1 = ref[4] - g1 * zz[1] - 0.5 * net_output(x, oa1, n, 3, phi1, 1)
+    a2 = ref[5] - g1 * zz[2] - 0.5 * net_output(x, oa1, n, 3, phi1, 2)
+    # step 2: z2 = omega - alpha
+    zz[3] = om0 - a0
+    zz[4] = om1 - a1
+    zz[5] = om2 - a2
+    gaussian_basis(zz, 6, centres, width, phi2)
+
+    # identifier f_hat = W_f^T S_f(nu) (DESIGN.md §4), plus the known part of f (eq. 6)
+    known_dynamics(p, P_VP, P_MINV, p[P_ROT] > 0.5, p[P_MODEL] > 0.5, psi, nu_m, fk)
+    use_id = p[P_ID] > 0.5
+    if use_id:
+        gaussian_basis(nu_m, 3, fcentres, p[P_FWIDTH], phif)
+
+    # alpha' (analytic): eta_d'' - gamma1 z1' - 1/2 (W_a1'^T S1 + W_a1^T S1'),
+    # with W_a1'^T S1 = -||S1||^2 g_k from the actor law and S1_j' = grad S1_j . z1'
+    use_adot = p[P_ADOT] > 0.5
+    if use_adot:
+        w2 = width * width
+        for j in range(n):
+            dj = 0.0
+            for i in range(3):
+                dj += (zz[i] - centres[j]) * zd1[i]
+            dphi1[j] = (-2.0 / w2) * phi1[j] * dj
+    for k in range(3):
+        adot = 0.0
+        if use_adot:
+            _, _, gk = actor_critic_column(x, oc1, oa1, n, 3, phi1, k, p[P_GC1], p[P_GA1])
+            wsdot = net_output(x, oa1, n, 3, dphi1, k)
+            adot = ref[6 + k] - g1 * zd1[k] - 0.5 * (-ss1 * gk + wsdot)
+        fh = net_output(x, of, nf, 3, phif, k) if use_id else 0.0
+        # Wen et al. (2019) step 2 / DESIGN.md §4:
+        # delta_m = -z1 - gamma2 z2 - 1/2 W_a2^T S2(Z2) - f_hat (+ alpha', see the class docs)
+        diag[12 + k] = (-zz[k] - g2 * zz[3 + k] - 0.5 * net_output(x, oa2, n, 3, phi2, k)
+                        - fh - fk[k] + adot)
+        diag[3 + k] = fh + fk[k]
+        diag[k] = zz[3 + k]
+    # DESIGN.md §4: delta = M_nom R^T delta_m
+    tau_cmd[0] = p[P_M] * (cp * diag[12] + sp * diag[13])
+    tau_cmd[1] = p[P_M + 1] * (-sp * diag[12] + cp * diag[13])
+    tau_cmd[2] = p[P_M + 2] * diag[14]
+
+    for i in range(6, 12):
+        diag[i] = np.nan
+    diag[15] = math.sqrt(sum_squares(x, oa1, 3 * n) + sum_squares(x, oa2, 3 * n))
+    diag[16] = math.sqrt(sum_squares(x, oc1, 3 * n) + sum_squares(x, oc2, 3 * n))
+    diag[17] = np.nan
+    diag[18] = np.nan
+    if not use_id and p[P_ROT] < 0.5 and p[P_MODEL] < 0.5:
+        diag[3] = diag[4] = diag[5] = np.nan
+
+    # Wen et al. (2019) simplified laws, both actor-critic pairs (DESIGN.md §4)
+    actor_critic_update(x, oc1, oa1, n, 3, phi1, p[P_GC1], p[P_GA1], dt)
+    actor_critic_update(x, oc2, oa2, n, 3, phi2, p[P_GC2], p[P_GA2], dt)
+    # DESIGN.md §4: W_f' = Gamma (S_f z2^T - sigma W_f)
+    if use_id:
+        identifier_update(x, of, nf, phif, zz[3], zz[4], zz[5], p[P_GF], p[P_SIGMA], dt)
+
+
+def _gamma_pair(position_gain: float, velocity_gain: float) -> tuple[float, float]:
+    """gamma1 <= gamma2 with gamma1 + gamma2 = k_v and 1 + gamma1 gamma2 = k_p."""
+    disc = (velocity_gain / 2.0) ** 2 - (position_gain - 1.0)
+    r = math.sqrt(max(disc, 0.0))
+    return velocity_gain / 2.0 - r, velocity_gain / 2.0 + r
+
+
+DEFAULT_GAMMA1, DEFAULT_GAMMA2 = _gamma_pair(7.2, 6.0)
+
+
+class BORLController(Controller):
+    """B-ORL: optimized backstepping with two actor-critic pairs and an RBF identifier.
+
+    A reconstruction of Wen et al. (2019) as DESIGN.md section 4 specifies it
+    (the paper, Li, Wang and Ma 2023, names it but does not print its law). On
+    the transformed model (eq. 7):
+
+    * z1 = eta - eta_d; alpha = eta_d' - gamma1 z1 - 1/2 W_a1^T S1(z1);
+    * z2 = R nu - alpha; delta_m = -z1 - gamma2 z2 - 1/2 W_a2^T S2([z1; z2]) - f_hat + alpha';
+    * delta = M_nom R^T delta_m;
+    * critic W_ci' = -gamma_ci S_i S_i^T W_ci, actor
+      W_ai' = -S_i S_i^T (gamma_ai (W_ai - W_ci) + gamma_ci W_ci), i = 1, 2;
+    * identifier f_hat = W_f^T S_f(nu), W_f' = Gamma (S_f z2^T - sigma W_f).
+
+    ``f_hat`` above is the identifier plus whatever part of f the controller is
+    told (``kinematic_term``, ``nominal_coriolis_damping``). alpha' is computed
+    analytically from measured signals and the actor law (``virtual_derivative``
+    = "analytic"), as standard backstepping does; DESIGN.md §4 leaves it out of the
+    printed law, and "identifier" reproduces that (the identifier then has to
+    absorb -alpha' along with f).
+
+    Linear part after cancellation: z1' = -gamma1 z1 + z2, z2' = -z1 - gamma2 z2, i.e.
+    e'' = -(1 + gamma1 gamma2) e - (gamma1 + gamma2) e'. The equal-bandwidth rule of
+    DESIGN.md §4 (position gain 7.2, velocity gain 6, as the proposed K_s s term)
+    gives gamma1 + gamma2 = 6 and gamma1 gamma2 = 6.2: gamma1 = 3 - sqrt(2.8) = 1.3267,
+    gamma2 = 3 + sqrt(2.8) = 4.6733 (the slower pole on the outer loop).
+
+    Parameters
+    ----------
+    virtual_gain : float
+        gamma1 [1/s]. Default 1.3267 (equal-bandwidth rule above).
+    feedback_gain : float
+        gamma2 [1/s]. Default 4.6733 (equal-bandwidth rule above).
+    critic_rate_1, actor_rate_1, critic_rate_2, actor_rate_2 : float
+        gamma_c1, gamma_a1, gamma_c2, gamma_a2 of the simplified laws. Default
+        critic 1.0, actor 2.0: this library's choice (Wen et al.'s values are for
+        a different vessel), with gamma_a > gamma_c so the actor settles between 0
+        and the critic (see :mod:`auvtrack.controllers.identifier`); time constant
+        about 1 / (gamma ||S||^2) ~ 0.3-1 s.
+    n_neurons, rbf_low, rbf_high, rbf_width : int, float
+        S1 (over z1, 3 inputs) and S2 (over Z2, 6 inputs): n_neurons Gaussian RBFs
+        with centres c_j [1, ..., 1], c_j evenly spaced on [rbf_low, rbf_high].
+        Default 12, -6, 6, 2: the proposed controller's basis (DESIGN.md §3).
+    initial_critic_weight, initial_actor_weight : float
+        Every entry of W_c1(0), W_c2(0), resp. W_a1(0), W_a2(0). Default 0.1, as the
+        paper's own networks (Section 4).
+    identifier : bool
+        Learn f with the RBF identifier (DESIGN.md §4). Default True.
+    identifier_gain, identifier_leakage : float
+        Gamma [-] and sigma [-] of W_f' = Gamma (S_f z2^T - sigma W_f). Default 20 and
+        0.01 (this library's choice: Gamma from a sweep 3 ... 40 on the paper scenario,
+        summed IAE from 10 s falls from 0.25 to 0.08 and is flat beyond 20; sigma as the
+        paper's Omega_i leakage).
+    identifier_neurons, identifier_rbf_low, identifier_rbf_high, identifier_rbf_width
+        S_f over the measured body velocity nu [m/s, m/s, rad/s]. Default 12 RBFs,
+        centres on [-3, 3], width 2 (this library's choice: covers the speeds of the
+        paper's run, about 1 m/s).
+    virtual_derivative : {"analytic", "identifier"}
+        How alpha' enters delta_m (see above). Default "analytic".
+    kinematic_term : bool
+        Treat R_dot(psi) nu, the kinematic part of f in eq. (6), as known (it needs
+        no model). Default True.
+    nominal_inertia : (3,)
+        diag(M_nom) [kg, kg, kg m^2] in delta = M_nom R^T delta_m. Default the paper
+        AUV's (25.8, 24.6612, 2.76) (DESIGN.md §4: the model information this family needs).
+    nominal_coriolis_damping : bool
+        Give the controller C(nu) nu + D(nu) nu of the paper AUV (with M_nom) as known
+        part of f. Default False (DESIGN.md §4).
+    tau_max : (3,)
+        Actuator limits [N, N, N m]; accepted for a uniform interface, the law has no
+        saturation compensation (its source does not treat saturation).
+    sample_time : float
+        Controller period [s] used by :meth:`step` when ``dt`` is not given.
+    """
+
+    name = "b-orl"
+    kernel = borl_step
+
+    def __init__(self, *, virtual_gain=DEFAULT_GAMMA1, feedback_gain=DEFAULT_GAMMA2,
+                 critic_rate_1=1.0, actor_rate_1=2.0, critic_rate_2=1.0, actor_rate_2=2.0,
+                 n_neurons=12, rbf_low=-6.0, rbf_high=6.0, rbf_width=2.0,
+                 initial_critic_weight=0.1, initial_actor_weight=0.1, identifier=True,
+                 identifier_gain=20.0, identifier_leakage=0.01, identifier_neurons=12,
+                 identifier_rbf_low=-3.0, identifier_rbf_high=3.0, identifier_rbf_width=2.0,
+                 virtual_derivative="analytic", kinematic_term=True,
+                 nominal_inertia=PAPER_INERTIA, nominal_coriolis_damping=False,
+                 tau_max=(80.0, 80.0, 5.0), sample_time=0.001):
+        super().__init__(sample_time=sample_time)
+        self.virtual_gain = scalar("virtual_gain", virtual_gain, positive=True)
+        self.feedback_gain = scalar("feedback_gain", feedback_gain, positive=True)
+        self.critic_rate_1 = scalar("critic_rate_1", critic_rate_1, nonnegative=True)
+        self.actor_rate_1 = scalar("actor_rate_1", actor_rate_1, nonnegative=True)
+        self.critic_rate_2 = scalar("critic_rate_2", critic_rate_2, nonnegative=True)
+        self.actor_rate_2 = scalar("actor_rate_2", actor_rate_2, nonnegative=True)
+        self.basis = GaussianBasis(n_neurons, rbf_low, rbf_high, rbf_width)
+        self.initial_critic_weight = scalar("initial_critic_weight", initial_critic_weight)
+        self.initial_actor_weight = scalar("initial_actor_weight", initial_actor_weight)
+        self.identifier = flag("identifier", identifier)
+        self.identifier_gain = scalar("identifier_gain", identifier_gain, nonnegative=True)
+        self.identifier_leakage = scalar("identifier_leakage", identifier_leakage,
+                                         nonnegative=True)
+        self.identifier_basis = identifier_basis(identifier_neurons, identifier_rbf_low,
+                                                 identifier_rbf_high, identifier_rbf_width)
+        self.virtual_derivative = choice("virtual_derivative", virtual_derivative,
+                                         {"analytic", "identifier"})
+        self.kinematic_term = flag("kinematic_term", kinematic_term)
+        self.nominal_inertia = vector("nominal_inertia", nominal_inertia, 3, positive=True)
+        self.nominal_coriolis_damping = flag("nominal_coriolis_damping",
+                                             nominal_coriolis_damping)
+        self.tau_max = vector("tau_max", tau_max, 3, positive=True)
+
+    def params_vector(self) -> np.ndarray:
+        n = self.basis.size
+        nf = self.identifier_basis.size
+        p = np.zeros(P_CENTRES + n + nf)
+        p[P_G1] = self.virtual_gain
+        p[P_G2] = self.feedback_gain
+        p[P_GC1] = self.critic_rate_1
+        p[P_GA1] = self.actor_rate_1
+        p[P_GC2] = self.critic_rate_2
+        p[P_GA2] = self.actor_rate_2
+        p[P_GF] = self.identifier_gain
+        p[P_SIGMA] = self.identifier_leakage
+        p[P_M:P_M + 3] = self.nominal_inertia
+        p[P_MINV:P_MINV + 3] = 1.0 / self.nominal_inertia
+        p[P_ID] = float(self.identifier)
+        p[P_MODEL] = float(self.nominal_coriolis_damping)
+        p[P_ROT] = float(self.kinematic_term)
+        p[P_ADOT] = 1.0 if self.virtual_derivative == "analytic" else 0.0
+        p[P_WIDTH] = self.basis.width
+        p[P_FWIDTH] = self.identifier_basis.width
+        p[P_N] = n
+        p[P_NF] = nf
+        p[P_VP:P_VP + N_VEHICLE_PARAMS] = nominal_vehicle_params(self.nominal_inertia)
+        p[P_CENTRES:P_CENTRES + n] = self.basis.centres
+        p[P_CENTRES + n:] = self.identifier_basis.centres
+        return p
+
+    def state_layout(self) -> dict:
+        n = self.basis.size
+        nf = self.identifier_basis.size
+        return {"w_critic_1": slice(0, 3 * n), "w_actor_1": slice(3 * n, 6 * n),
+                "w_critic_2": slice(6 * n, 9 * n), "w_actor_2": slice(9 * n, 12 * n),
+                "w_identifier": slice(12 * n, 12 * n + 3 * nf)}
+
+    def initial_state(self, eta, nu) -> np.ndarray:
+        """W_c(0), W_a(0) everywhere as configured; W_f(0) = 0 (f_hat(0) = 0)."""
+        n = self.basis.size
+        x = np.zeros(12 * n + 3 * self.identifier_basis.size)
+        x[0:3 * n] = self.initial_critic_weight
+        x[3 * n:6 * n] = self.initial_actor_weight
+        x[6 * n:9 * n] = self.initial_critic_weight
+        x[9 * n:12 * n] = self.initial_actor_weight
+        return x
+
+    def settings(self) -> dict:
+        return {
+            "virtual_gain": self.virtual_gain, "feedback_gain": self.feedback_gain,
+            "critic_rate_1": self.critic_rate_1, "actor_rate_1": self.actor_rate_1,
+            "critic_rate_2": self.critic_rate_2, "actor_rate_2": self.actor_rate_2,
+            "n_neurons": self.basis.size, "rbf_low": self.basis.low,
+            "rbf_high": self.basis.high, "rbf_width": self.basis.width,
+            "initial_critic_weight": self.initial_critic_weight,
+            "initial_actor_weight": self.initial_actor_weight,
+            "identifier": self.identifier, "identifier_gain": self.identifier_gain,
+            "identifier_leakage": self.identifier_leakage,
+            "identifier_neurons": self.identifier_basis.size,
+            "identifier_rbf_low": self.identifier_basis.low,
+            "identifier_rbf_high": self.identifier_basis.high,
+            "identifier_rbf_width": self.identifier_basis.width,
+            "virtual_derivative": self.virtual_derivative,
+            "kinematic_term": self.kinematic_term,
+            "nominal_inertia": self.nominal_inertia.tolist(),
+            "nominal_coriolis_damping": self.nominal_coriolis_damping,
+            "tau_max": self.tau_max.tolist(), "sample_time": self.sample_time,
+        }

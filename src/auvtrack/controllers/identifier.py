@@ -1,0 +1,243 @@
+"""Compiled helpers shared by the RL baselines (B-ORL, L-ORL) and the model-based ones.
+
+* the RBF identifier of DESIGN.md section 4: f_hat = W_f^T S_f(Z),
+  W_f' = Gamma (S_f z^T - sigma W_f);
+* the "simplified" critic and actor weight laws of the optimized-backstepping
+  family (Wen, Ge, Chen, Tu and Wang 2019; DESIGN.md section 4):
+  critic W_c' = -gamma_c S S^T W_c, actor W_a' = -S S^T (gamma_a (W_a - W_c) + gamma_c W_c);
+* the part of f in eq. (7) that a baseline may know: the kinematic term
+  R_dot(psi) nu (no model needed) and, optionally, the nominal C(nu) nu + D(nu) nu.
+
+Weight matrices W in R^{m x q} (m neurons, q outputs) live flattened, row major,
+in a controller's state vector ``x``: ``W[j, k] = x[off + j * q + k]``. Every
+helper is ``inline="always"`` and allocation free so the kernels stay fast.
+
+Consequences of the simplified laws, used by the tests: the critic only decays
+along S; the actor-critic difference D = W_a - W_c obeys D' = -gamma_a S S^T D
+(the gamma_c terms cancel), so ||W_a - W_c|| never grows when both laws run;
+with W_c held fixed, W_a converges (along S) to (1 - gamma_c / gamma_a) W_c,
+which lies between 0 and W_c when gamma_a > gamma_c.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from ..vehicles.dynamics import N_DAMPING_BASIS
+
+# offset of the damping coefficients inside a packed vehicle vector (vehicles.dynamics.pack)
+_VP_DAMPING = 3
+
+
+@njit(cache=True, inline="always")
+def gaussian_basis(z, n_in, centres, width, phi):
+    """S_j(z) = exp(-||z - c_j 1||^2 / width^2) for the first ``n_in`` entries of ``z``.
+
+    The basis of :func:`auvtrack.controllers.rbf.rbf_eval` (DESIGN.md section 3),
+    without the gradient. ``centres`` must be evenly spaced (as
+    :class:`~auvtrack.controllers.rbf.GaussianBasis` makes them): then
+    ||z - c 1||^2 = sum z^2 - 2 c sum z + n c^2 is quadratic in c, the ratio of
+    neighbouring S_j is geometric, and four exponentials serve any number of
+    neurons (the recursion starts at the largest S_j, so it never overflows and
+    only underflows where the exact value does). Writes ``phi`` (m,), returns ||S||^2.
+    """
+    m = centres.shape[0]
+    inv = 1.0 / (width * width)
+    s1 = 0.0
+    s2 = 0.0
+    for i in range(n_in):
+        s1 += z[i]
+        s2 += z[i] * z[i]
+    c0 = centres[0]
+    if m == 1:
+        phi[0] = math.exp(-max(s2 - 2.0 * c0 * s1 + n_in * c0 * c0, 0.0) * inv)
+        return phi[0] * phi[0]
+    dc = centres[1] - c0
+    # neuron nearest to the minimiser c* = mean(z) of ||z - c 1||^2
+    js = int(round((s1 / n_in - c0) / dc))
+    js = min(max(js, 0), m - 1)
+    cs = c0 + js * dc
+    pj = math.exp(-max(s2 - 2.0 * cs * s1 + n_in * cs * cs, 0.0) * inv)
+    phi[js] = pj
+    ss = pj * pj
+    kappa = math.exp(-2.0 * n_in * dc * dc * inv)
+    # upwards: q(c + dc) - q(c) = -2 dc s1 + n (2 c dc + dc^2), growing by 2 n dc^2 per step
+    r = math.exp(-(-2.0 * dc * s1 + n_in * (2.0 * cs * dc + dc * dc)) * inv)
+    v = pj
+    for j in range(js + 1, m):
+        v *= r
+        r *= kappa
+        phi[j] = v
+        ss += v * v
+    # downwards: q(c - dc) - q(c) = 2 dc s1 + n (dc^2 - 2 c dc)
+    r = math.exp(-(2.0 * dc * s1 + n_in * (dc * dc - 2.0 * cs * dc)) * inv)
+    v = pj
+    for j in range(js - 1, -1, -1):
+        v *= r
+        r *= kappa
+        phi[j] = v
+        ss += v * v
+    return ss
+
+
+@njit(cache=True, inline="always")
+def net_output(x, off, m, q, phi, k):
+    """(W^T S)_k = sum_j W[j, k] S_j for the weights at ``x[off:off + m q]``."""
+    acc = 0.0
+    for j in range(m):
+        acc += x[off + j * q + k] * phi[j]
+    return acc
+
+
+@njit(cache=True, inline="always")
+def identifier_update(x, off, m, phi, z0, z1, z2, gain, leakage, dt):
+    """One Euler step of W_f' = Gamma (S_f z^T - sigma W_f), W_f in R^{m x 3}.
+
+    DESIGN.md section 4 (sigma-modification law of the RBF identifier). ``gain``
+    is Gamma (scalar times identity), ``leakage`` is sigma, ``z = [z0, z1, z2]``
+    the error that f enters.
+    """
+    for j in range(m):
+        base = off + 3 * j
+        pj = phi[j]
+        x[base] += dt * gain * (pj * z0 - leakage * x[base])
+        x[base + 1] += dt * gain * (pj * z1 - leakage * x[base + 1])
+        x[base + 2] += dt * gain * (pj * z2 - leakage * x[base + 2])
+
+
+@njit(cache=True, inline="always")
+def actor_critic_column(x, off_c, off_a, m, q, phi, k, gamma_c, gamma_a):
+    """Column k of the simplified laws: returns (S^T W_c)_k, (S^T W_a)_k and g_k.
+
+    With g_k = gamma_a ((S^T W_a)_k - (S^T W_c)_k) + gamma_c (S^T W_c)_k, the actor law is
+    W_a[:, k]' = -S g_k and the critic law W_c[:, k]' = -gamma_c S (S^T W_c)_k
+    (Wen et al. 2019; DESIGN.md section 4).
+    """
+    sc = 0.0
+    sa = 0.0
+    for j in range(m):
+        sc += phi[j] * x[off_c + j * q + k]
+        sa += phi[j] * x[off_a + j * q + k]
+    return sc, sa, gamma_a * (sa - sc) + gamma_c * sc
+
+
+@njit(cache=True, inline="always")
+def actor_critic_update(x, off_c, off_a, m, q, phi, gamma_c, gamma_a, dt):
+    """One Euler step of the simplified critic and actor laws for W_c, W_a in R^{m x q}.
+
+    critic: W_c' = -gamma_c S S^T W_c;
+    actor:  W_a' = -S S^T (gamma_a (W_a - W_c) + gamma_c W_c)   (Wen et al. 2019; DESIGN.md §4).
+    Both right-hand sides are evaluated at the old weights.
+    """
+    for k in range(q):
+        sc, sa, g = actor_critic_column(x, off_c, off_a, m, q, phi, k, gamma_c, gamma_a)
+        for j in range(m):
+            x[off_c + j * q + k] -= dt * gamma_c * phi[j] * sc
+            x[off_a + j * q + k] -= dt * phi[j] * g
+
+
+@njit(cache=True, inline="always")
+def sum_squares(x, off, count):
+    """sum of x[off:off + count]^2 (squared Frobenius norm of a flattened matrix)."""
+    acc = 0.0
+    for i in range(off, off + count):
+        acc += x[i] * x[i]
+    return acc
+
+
+@njit(cache=True, inline="always")
+def nominal_cd_body(p, voff, nu, j):
+    """Component j of C(nu) nu + D(nu) nu (eq. 1) of the vehicle packed at ``p[voff:]``.
+
+    The packed vector has the layout of :func:`auvtrack.vehicles.dynamics.pack`;
+    the disturbance d is not used (the baselines do not know it).
+    """
+    u, v, r = nu[0], nu[1], nu[2]
+    # C(nu) nu for diagonal M, eq. (1)
+    if j == 0:
+        cnu = -p[voff + 1] * v * r
+    elif j == 1:
+        cnu = p[voff] * u * r
+    else:
+        cnu = (p[voff + 1] - p[voff]) * u * v
+    dnu = 0.0
+    au, av, ar = abs(u), abs(v), abs(r)
+    for col in range(3):
+        base = voff + _VP_DAMPING + (j * 3 + col) * N_DAMPING_BASIS
+        dij = (p[base] + p[base + 1] * au + p[base + 2] * av + p[base + 3] * ar
+               + p[base + 4] * u * u + p[base + 5] * v * v + p[base + 6] * r * r)
+        dnu += dij * nu[col]
+    return cnu + dnu
+
+
+@njit(cache=True, inline="always")
+def known_dynamics(p, voff, minv_off, use_rotation, use_model, psi, nu, out):
+    """The part of f(xi) of eq. (7) a baseline knows, in the inertial frame, into ``out`` (3,).
+
+    From eq. (6): f = R_dot nu - R M^-1 (C nu + D nu + d). ``use_rotation``:
+    the kinematic term R_dot(psi) nu = R(psi) [-r v, r u, 0] (needs no model);
+    ``use_model``: -R M_nom^-1 (C(nu) nu + D(nu) nu) of the nominal vehicle packed at
+    ``p[voff:]``, with 1/diag(M_nom) at ``p[minv_off:minv_off + 3]``.
+    """
+    g0 = 0.0
+    g1 = 0.0
+    g2 = 0.0
+    if use_rotation:
+        g0 = -nu[2] * nu[1]
+        g1 = nu[2] * nu[0]
+    if use_model:
+        g0 -= p[minv_off] * nominal_cd_body(p, voff, nu, 0)
+        g1 -= p[minv_off + 1] * nominal_cd_body(p, voff, nu, 1)
+        g2 -= p[minv_off + 2] * nominal_cd_body(p, voff, nu, 2)
+    c = math.cos(psi)
+    s = math.sin(psi)
+    out[0] = c * g0 - s * g1
+    out[1] = s * g0 + c * g1
+    out[2] = g2
+
+
+# --- Python side: options shared by the baselines ----------------------------
+
+PAPER_INERTIA = (25.8, 24.6612, 2.76)
+"""diag(M) of the paper's AUV (Section 4) [kg, kg, kg m^2]: the baselines' nominal inertia."""
+
+
+def flag(name: str, value) -> bool:
+    """A boolean option; raises :class:`~auvtrack.ConfigError` naming ``name``."""
+    from .._validation import ConfigError
+
+    if not isinstance(value, bool):
+        raise ConfigError(f"{name}: expected true or false, got {value!r}")
+    return value
+
+
+def nominal_vehicle_params(inertia):
+    """Packed nominal vehicle (``vehicles.dynamics.pack``): ``inertia`` with the paper's D(nu), d = 0.
+
+    C(nu) follows from the inertia (eq. 1); D(nu) is the paper AUV's (Section 4);
+    the disturbance d is left out (no baseline knows it).
+    """
+    import numpy as np
+
+    from ..vehicles import paper_auv
+    from ..vehicles.dynamics import N_DISTURBANCE_BASIS, pack
+
+    veh = paper_auv()
+    return pack(np.asarray(inertia, dtype=np.float64), veh.damping,
+                np.zeros((3, N_DISTURBANCE_BASIS)))
+
+
+def identifier_basis(size, low, high, width):
+    """The identifier's S_f: a :class:`~auvtrack.controllers.rbf.GaussianBasis` whose
+    errors name the ``identifier_*`` options."""
+    from .._validation import ConfigError
+    from .rbf import GaussianBasis
+
+    try:
+        return GaussianBasis(size, low, high, width)
+    except ConfigError as exc:
+        msg = str(exc).replace("n_neurons", "identifier_neurons").replace(
+            "rbf_", "identifier_rbf_")
+        raise ConfigError(msg) from None

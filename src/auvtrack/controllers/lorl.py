@@ -1,0 +1,318 @@
+"""L-ORL: linearization-based optimal RL (the paper's ref. [15]; the style of Wang, Gao,
+Zhao and Ahn, IEEE TNNLS 2021), reconstructed as DESIGN.md section 4 specifies it.
+
+Position and velocity errors are stacked into X = [e; e'] in R^6. With the nominal
+inertia the transformed model (eq. 7) is feedback-linearized, omega' = v + eta_d'',
+so X' = A X + B v with A = [[0, I], [0, 0]], B = [[0], [I]]. For the cost
+integral of X^T Q X + v^T R v the value is J* = X^T P X + J^o(X), P from the
+continuous algebraic Riccati equation, and the optimal input
+v = -R^-1 B^T P X - 1/2 R^-1 B^T W_a^T S(X): the networks approximate the gradient
+dJ^o/dX in R^6, so W_c, W_a are N x 6 ("every matrix doubles in order").
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.linalg
+from numba import njit
+
+from .._numerics import wrap_angle
+from .._validation import ConfigError, choice, scalar, vector
+from ..vehicles.dynamics import N_VEHICLE_PARAMS
+from .base import Controller
+from .identifier import (PAPER_INERTIA, actor_critic_update, flag, gaussian_basis,
+                         identifier_basis, identifier_update, known_dynamics, net_output,
+                         nominal_vehicle_params, sum_squares)
+from .rbf import GaussianBasis
+
+# --- parameter vector layout ------------------------------------------------
+P_K = 0             # (18) K = R^-1 B^T P, 3 x 6 row major
+P_BTP = 18          # (18) B^T P, 3 x 6 row major (identifier error)
+P_RINV = 36         # (3) diag R^-1
+P_GC = 39           # critic rate gamma_c
+P_GA = 40           # actor rate gamma_a
+P_GF = 41           # identifier gain Gamma
+P_SIGMA = 42        # identifier leakage sigma
+P_M = 43            # (3) diag M_nom
+P_MINV = 46         # (3) 1 / diag M_nom
+P_ID = 49           # 1: identifier on
+P_MODEL = 50        # 1: nominal C nu + D nu known
+P_ROT = 51          # 1: kinematic term R_dot nu known
+P_IDERR = 52        # 1: identifier error B^T P X; 0: velocity error e'
+P_WIDTH = 53        # RBF width of S
+P_FWIDTH = 54       # RBF width of S_f
+P_N = 55            # neurons of S
+P_NF = 56           # identifier neurons
+P_VP = 57           # (N_VEHICLE_PARAMS) nominal vehicle, vehicles.dynamics.pack layout
+P_CENTRES = P_VP + N_VEHICLE_PARAMS   # (N) centres of S, then (NF) centres of S_f
+
+
+@njit(cache=True)
+def lorl_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
+    """One sample of L-ORL; see :class:`LORLController`. State layout:
+    W_c (N x 6), W_a (N x 6), W_f (NF x 3), all row major."""
+    n = int(p[P_N])
+    nf = int(p[P_NF])
+    centres = p[P_CENTRES:P_CENTRES + n]
+    fcentres = p[P_CENTRES + n:P_CENTRES + n + nf]
+    oc = 0
+    oa = 6 * n
+    of = 12 * n
+    psi = eta_m[2]
+    cp = math.cos(psi)
+    sp = math.sin(psi)
+
+    work = np.empty(12 + n + nf)
+    xx = work[0:6]           # X = [e; e']
+    fk = work[6:9]           # known part of f, inertial frame
+    zf = work[9:12]          # error that drives the identifier
+    phi = work[12:12 + n]
+    phif = work[12 + n:12 + n + nf]
+
+    # DESIGN.md §4: X = [e; e'], e = eta - eta_d (yaw wrapped), e' = R nu - eta_d' (eq. 6)
+    for i in range(3):
+        xx[i] = eta_m[i] - ref[i]
+    xx[2] = wrap_angle(xx[2])
+    xx[3] = cp * nu_m[0] - sp * nu_m[1] - ref[3]
+    xx[4] = sp * nu_m[0] + cp * nu_m[1] - ref[4]
+    xx[5] = nu_m[2] - ref[5]
+    gaussian_basis(xx, 6, centres, p[P_WIDTH], phi)
+
+    known_dynamics(p, P_VP, P_MINV, p[P_ROT] > 0.5, p[P_MODEL] > 0.5, psi, nu_m, fk)
+    use_id = p[P_ID] > 0.5
+    if use_id:
+        gaussian_basis(nu_m, 3, fcentres, p[P_FWIDTH], phif)
+
+    for k in range(3):
+        kx = 0.0
+        bpx = 0.0
+        for i in range(6):
+            kx += p[P_K + 6 * k + i] * xx[i]
+            bpx += p[P_BTP + 6 * k + i] * xx[i]
+        zf[k] = bpx if p[P_IDERR] > 0.5 else xx[3 + k]
+        # DESIGN.md §4 (Wang et al. 2021 style): v = -R^-1 B^T P X - 1/2 R^-1 B^T W_a^T S(X);
+        # B^T picks the velocity half (outputs 3..5) of the gradient network
+        v = -kx - 0.5 * p[P_RINV + k] * net_output(x, oa, n, 6, phi, 3 + k)
+        fh = net_output(x, of, nf, 3, phif, k) if use_id else 0.0
+        # DESIGN.md §4: delta_m = v + eta_d'' - f_hat (feedback linearization of eq. 7)
+        diag[12 + k] = v + ref[6 + k] - fh - fk[k]
+        diag[3 + k] = fh + fk[k]
+        diag[k] = bpx
+    # DESIGN.md §4: delta = M_nom R^T delta_m (inverse of eq. 6's delta_m = R M^-1 delta)
+    tau_cmd[0] = p[P_M] * (cp * diag[12] + sp * diag[13])
+    tau_cmd[1] = p[P_M + 1] * (-sp * diag[12] + cp * diag[13])
+    tau_cmd[2] = p[P_M + 2] * diag[14]
+
+    for i in range(6, 12):
+        diag[i] = np.nan
+    diag[15] = math.sqrt(sum_squares(x, oa, 6 * n))
+    diag[16] = math.sqrt(sum_squares(x, oc, 6 * n))
+    diag[17] = np.nan
+    diag[18] = np.nan
+    if not use_id and p[P_ROT] < 0.5 and p[P_MODEL] < 0.5:
+        diag[3] = diag[4] = diag[5] = np.nan
+
+    # simplified critic and actor laws over the 6-dim X (Wen et al. 2019; DESIGN.md §4)
+    actor_critic_update(x, oc, oa, n, 6, phi, p[P_GC], p[P_GA], dt)
+    # DESIGN.md §4: W_f' = Gamma (S_f z^T - sigma W_f)
+    if use_id:
+        identifier_update(x, of, nf, phif, zf[0], zf[1], zf[2], p[P_GF], p[P_SIGMA], dt)
+
+
+def riccati_gains(position_weight, velocity_weight, control_weight):
+    """P, K = R^-1 B^T P for X' = A X + B v, cost X^T Q X + v^T R v (DESIGN.md §4).
+
+    Parameters
+    ----------
+    position_weight, velocity_weight, control_weight : (3,)
+        Diagonals of Q = diag(q_e, q_e') and R.
+
+    Returns
+    -------
+    P : ndarray (6, 6)
+        Stabilising solution of A^T P + P A - P B R^-1 B^T P + Q = 0
+        (scipy.linalg.solve_continuous_are).
+    K : ndarray (3, 6)
+        Per channel with R = 1 the closed form is [sqrt(q1), sqrt(q2 + 2 sqrt(q1))].
+    """
+    eye = np.eye(3)
+    zero = np.zeros((3, 3))
+    a = np.block([[zero, eye], [zero, zero]])
+    b = np.vstack([zero, eye])
+    q = np.diag(np.concatenate([position_weight, velocity_weight]))
+    r = np.diag(control_weight)
+    pm = scipy.linalg.solve_continuous_are(a, b, q, r)
+    pm = 0.5 * (pm + pm.T)
+    k = np.linalg.solve(r, b.T @ pm)
+    return pm, k
+
+
+class LORLController(Controller):
+    """L-ORL: feedback linearization + LQR value + actor-critic correction + RBF identifier.
+
+    A reconstruction of the paper's ref. [15] as DESIGN.md section 4 specifies it
+    (the paper names it but does not print its law):
+
+    * X = [e; e'] with e = eta - eta_d, e' = R nu - eta_d';
+    * v = -R^-1 B^T P X - 1/2 R^-1 B^T W_a^T S(X), P from the Riccati equation;
+    * delta = M_nom R^T (v + eta_d'' - f_hat);
+    * critic W_c' = -gamma_c S S^T W_c, actor W_a' = -S S^T (gamma_a (W_a - W_c) + gamma_c W_c),
+      W_c, W_a in R^{N x 6};
+    * identifier f_hat = W_f^T S_f(nu), W_f' = Gamma (S_f z^T - sigma W_f).
+
+    ``f_hat`` above is the identifier plus whatever part of f the controller is
+    told (``kinematic_term``, ``nominal_coriolis_damping``).
+
+    The identifier error z: DESIGN.md §4 names "the velocity part of X". With the
+    Lyapunov function X^T P X + tr(W~_f^T Gamma^-1 W~_f), f enters V' as
+    2 X^T P B (f - f_hat), so the law that cancels it uses z = B^T P X
+    (= 6 (e' + 1.2 e) with the default Q), not e'; with z = e' the identifier acts
+    on the integral of e' (a position-proportional term) and cannot remove a
+    constant f. ``identifier_error = "riccati"`` (default) uses B^T P X,
+    "velocity" uses e' as DESIGN.md prints it.
+
+    Parameters
+    ----------
+    position_weight, velocity_weight : float or (3,)
+        Q = diag(q_e, q_e'). Default 51.84 and 21.6 (DESIGN.md §4: the LQR gains are
+        then sqrt(51.84) = 7.2 and sqrt(21.6 + 2 * 7.2) = 6, the proposed K_s s term's).
+    control_weight : float or (3,)
+        R, diagonal. Default 1 (DESIGN.md §4: cost v^T v).
+    critic_rate, actor_rate : float
+        gamma_c, gamma_a of the simplified laws. Default 1.0 and 2.0 (this library's
+        choice, as for B-ORL: gamma_a > gamma_c).
+    n_neurons, rbf_low, rbf_high, rbf_width : int, float
+        S over X (6 inputs): Gaussian RBFs with centres c_j [1, ..., 1], c_j evenly
+        spaced on [rbf_low, rbf_high]. Default 12, -6, 6, 2 (the proposed controller's
+        basis, DESIGN.md §3).
+    initial_critic_weight, initial_actor_weight : float
+        Every entry of W_c(0), W_a(0). Default 0.1, as the paper's networks (Section 4).
+    identifier : bool
+        Learn f with the RBF identifier (DESIGN.md §4). Default True.
+    identifier_gain, identifier_leakage : float
+        Gamma and sigma. Default 1.5 and 0.01 (this library's choice: Gamma from a sweep
+        0.3 ... 10 on the paper scenario, lowest summed IAE from 10 s; larger values wind
+        the identifier up during the initial saturation; sigma as the paper's Omega_i).
+    identifier_error : {"riccati", "velocity"}
+        z in the identifier law, see above. Default "riccati".
+    identifier_neurons, identifier_rbf_low, identifier_rbf_high, identifier_rbf_width
+        S_f over the measured body velocity nu. Default 12, -3, 3, 2 (as B-ORL).
+    kinematic_term : bool
+        Treat R_dot(psi) nu, the kinematic part of f in eq. (6), as known. Default True.
+    nominal_inertia : (3,)
+        diag(M_nom) [kg, kg, kg m^2]. Default the paper AUV's (25.8, 24.6612, 2.76)
+        (DESIGN.md §4).
+    nominal_coriolis_damping : bool
+        Give the controller the paper AUV's C(nu) nu + D(nu) nu as known part of f.
+        Default False (DESIGN.md §4).
+    tau_max : (3,)
+        Actuator limits [N, N, N m]; accepted for a uniform interface, the law has no
+        saturation compensation (its source does not treat saturation).
+    sample_time : float
+        Controller period [s] used by :meth:`step` when ``dt`` is not given.
+    """
+
+    name = "l-orl"
+    kernel = lorl_step
+
+    def __init__(self, *, position_weight=51.84, velocity_weight=21.6, control_weight=1.0,
+                 critic_rate=1.0, actor_rate=2.0, n_neurons=12, rbf_low=-6.0, rbf_high=6.0,
+                 rbf_width=2.0, initial_critic_weight=0.1, initial_actor_weight=0.1,
+                 identifier=True, identifier_gain=1.5, identifier_leakage=0.01,
+                 identifier_error="riccati", identifier_neurons=12, identifier_rbf_low=-3.0,
+                 identifier_rbf_high=3.0, identifier_rbf_width=2.0, kinematic_term=True,
+                 nominal_inertia=PAPER_INERTIA, nominal_coriolis_damping=False,
+                 tau_max=(80.0, 80.0, 5.0), sample_time=0.001):
+        super().__init__(sample_time=sample_time)
+        self.position_weight = vector("position_weight", position_weight, 3, positive=True)
+        self.velocity_weight = vector("velocity_weight", velocity_weight, 3, nonnegative=True)
+        self.control_weight = vector("control_weight", control_weight, 3, positive=True)
+        self.critic_rate = scalar("critic_rate", critic_rate, nonnegative=True)
+        self.actor_rate = scalar("actor_rate", actor_rate, nonnegative=True)
+        self.basis = GaussianBasis(n_neurons, rbf_low, rbf_high, rbf_width)
+        self.initial_critic_weight = scalar("initial_critic_weight", initial_critic_weight)
+        self.initial_actor_weight = scalar("initial_actor_weight", initial_actor_weight)
+        self.identifier = flag("identifier", identifier)
+        self.identifier_gain = scalar("identifier_gain", identifier_gain, nonnegative=True)
+        self.identifier_leakage = scalar("identifier_leakage", identifier_leakage,
+                                         nonnegative=True)
+        self.identifier_error = choice("identifier_error", identifier_error,
+                                       {"riccati", "velocity"})
+        self.identifier_basis = identifier_basis(identifier_neurons, identifier_rbf_low,
+                                                 identifier_rbf_high, identifier_rbf_width)
+        self.kinematic_term = flag("kinematic_term", kinematic_term)
+        self.nominal_inertia = vector("nominal_inertia", nominal_inertia, 3, positive=True)
+        self.nominal_coriolis_damping = flag("nominal_coriolis_damping",
+                                             nominal_coriolis_damping)
+        self.tau_max = vector("tau_max", tau_max, 3, positive=True)
+        try:
+            self.riccati, self.gain = riccati_gains(self.position_weight, self.velocity_weight,
+                                                    self.control_weight)
+        except (np.linalg.LinAlgError, ValueError) as exc:  # pragma: no cover - Q > 0, R > 0
+            raise ConfigError(f"position_weight: Riccati equation has no solution ({exc})") \
+                from None
+
+    def params_vector(self) -> np.ndarray:
+        n = self.basis.size
+        nf = self.identifier_basis.size
+        p = np.zeros(P_CENTRES + n + nf)
+        p[P_K:P_K + 18] = self.gain.reshape(-1)
+        p[P_BTP:P_BTP + 18] = self.riccati[3:6, :].reshape(-1)   # B^T P = rows 3..5 of P
+        p[P_RINV:P_RINV + 3] = 1.0 / self.control_weight
+        p[P_GC] = self.critic_rate
+        p[P_GA] = self.actor_rate
+        p[P_GF] = self.identifier_gain
+        p[P_SIGMA] = self.identifier_leakage
+        p[P_M:P_M + 3] = self.nominal_inertia
+        p[P_MINV:P_MINV + 3] = 1.0 / self.nominal_inertia
+        p[P_ID] = float(self.identifier)
+        p[P_MODEL] = float(self.nominal_coriolis_damping)
+        p[P_ROT] = float(self.kinematic_term)
+        p[P_IDERR] = 1.0 if self.identifier_error == "riccati" else 0.0
+        p[P_WIDTH] = self.basis.width
+        p[P_FWIDTH] = self.identifier_basis.width
+        p[P_N] = n
+        p[P_NF] = nf
+        p[P_VP:P_VP + N_VEHICLE_PARAMS] = nominal_vehicle_params(self.nominal_inertia)
+        p[P_CENTRES:P_CENTRES + n] = self.basis.centres
+        p[P_CENTRES + n:] = self.identifier_basis.centres
+        return p
+
+    def state_layout(self) -> dict:
+        n = self.basis.size
+        nf = self.identifier_basis.size
+        return {"w_critic": slice(0, 6 * n), "w_actor": slice(6 * n, 12 * n),
+                "w_identifier": slice(12 * n, 12 * n + 3 * nf)}
+
+    def initial_state(self, eta, nu) -> np.ndarray:
+        """W_c(0), W_a(0) everywhere as configured; W_f(0) = 0 (f_hat(0) = 0)."""
+        n = self.basis.size
+        x = np.zeros(12 * n + 3 * self.identifier_basis.size)
+        x[0:6 * n] = self.initial_critic_weight
+        x[6 * n:12 * n] = self.initial_actor_weight
+        return x
+
+    def settings(self) -> dict:
+        return {
+            "position_weight": self.position_weight.tolist(),
+            "velocity_weight": self.velocity_weight.tolist(),
+            "control_weight": self.control_weight.tolist(),
+            "critic_rate": self.critic_rate, "actor_rate": self.actor_rate,
+            "n_neurons": self.basis.size, "rbf_low": self.basis.low,
+            "rbf_high": self.basis.high, "rbf_width": self.basis.width,
+            "initial_critic_weight": self.initial_critic_weight,
+            "initial_actor_weight": self.initial_actor_weight,
+            "identifier": self.identifier, "identifier_gain": self.identifier_gain,
+            "identifier_leakage": self.identifier_leakage,
+            "identifier_error": self.identifier_error,
+            "identifier_neurons": self.identifier_basis.size,
+            "identifier_rbf_low": self.identifier_basis.low,
+            "identifier_rbf_high": self.identifier_basis.high,
+            "identifier_rbf_width": self.identifier_basis.width,
+            "kinematic_term": self.kinematic_term,
+            "nominal_inertia": self.nominal_inertia.tolist(),
+            "nominal_coriolis_damping": self.nominal_coriolis_damping,
+            "tau_max": self.tau_max.tolist(), "sample_time": self.sample_time,
+        }

@@ -1,0 +1,124 @@
+"""B-ORL (optimized backstepping, Wen et al. 2019; DESIGN.md section 4)."""
+
+import math
+
+import numpy as np
+import pytest
+
+import auvtrack
+from auvtrack import ConfigError
+from auvtrack.controllers import BORLController, make_controller
+from auvtrack.controllers.base import DIAG_SLOTS, N_DIAG
+
+ETA = np.array([0.3, -0.2, 0.1])
+NU = np.array([0.9, 0.1, -0.05])
+REF = np.array([0.1, 0.05, 0.2, 1.0, 0.3, 0.02, 0.01, -0.04, 0.003])
+
+
+def _step(ctrl, x=None, eta=ETA, nu=NU, ref=REF):
+    p = ctrl.params_vector()
+    x = ctrl.initial_state(eta, nu) if x is None else x
+    tau = np.empty(3)
+    diag = np.full(N_DIAG, np.nan)
+    type(ctrl).kernel(p, x, 0.0, 1e-3, eta, nu, ref, tau, diag)
+    return tau, diag, x
+
+
+def test_default_gains_follow_the_equal_bandwidth_rule():
+    c = BORLController()
+    # linear part e'' = -(1 + g1 g2) e - (g1 + g2) e' must be e'' = -7.2 e - 6 e'
+    assert c.virtual_gain + c.feedback_gain == pytest.approx(6.0)
+    assert 1.0 + c.virtual_gain * c.feedback_gain == pytest.approx(7.2)
+    assert c.virtual_gain == pytest.approx(3.0 - math.sqrt(2.8))
+
+
+def test_law_without_networks_is_the_linear_backstepping_law():
+    c = BORLController(initial_critic_weight=0.0, initial_actor_weight=0.0, identifier=False,
+                       kinematic_term=False)
+    tau, diag, _ = _step(c)
+    g1, g2 = c.virtual_gain, c.feedback_gain
+    psi = ETA[2]
+    R = np.array([[math.cos(psi), -math.sin(psi), 0], [math.sin(psi), math.cos(psi), 0],
+                  [0, 0, 1]])
+    e = ETA - REF[0:3]
+    ed = R @ NU - REF[3:6]
+    dm = REF[6:9] - (1 + g1 * g2) * e - (g1 + g2) * ed
+    np.testing.assert_allclose(diag[DIAG_SLOTS["delta_m"]], dm, rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(tau, np.array([25.8, 24.6612, 2.76]) * (R.T @ dm), rtol=1e-12)
+    np.testing.assert_allclose(diag[DIAG_SLOTS["s"]], ed + g1 * e, rtol=1e-12)  # z2
+    assert np.isnan(diag[DIAG_SLOTS["f_hat"]]).all()
+    assert np.isnan(diag[DIAG_SLOTS["J_hat"]]) and np.isnan(diag[DIAG_SLOTS["e_c"]])
+
+
+def test_both_actor_laws_pull_toward_their_critics():
+    c = BORLController(critic_rate_1=1.0, actor_rate_1=3.0, critic_rate_2=1.0, actor_rate_2=3.0)
+    n = c.basis.size
+    lay = c.state_layout()
+    x = c.initial_state(ETA, NU)
+    rng = np.random.default_rng(3)
+    x[lay["w_actor_1"]] = rng.normal(size=3 * n)
+    x[lay["w_actor_2"]] = rng.normal(size=3 * n)
+    # S depends on the error only: hold the inputs and step repeatedly
+    gaps = []
+    for _ in range(200):
+        gaps.append([np.linalg.norm(x[lay["w_actor_1"]] - x[lay["w_critic_1"]]),
+                     np.linalg.norm(x[lay["w_actor_2"]] - x[lay["w_critic_2"]])])
+        _step(c, x)
+    gaps = np.array(gaps)
+    assert np.all(np.diff(gaps, axis=0) <= 1e-15)
+    assert np.all(gaps[-1] < gaps[0] - 1e-4)
+
+
+def test_identifier_is_driven_by_z2():
+    c = BORLController(initial_critic_weight=0.0, initial_actor_weight=0.0)
+    _, diag, x = _step(c)
+    lay = c.state_layout()
+    wf = x[lay["w_identifier"]].reshape(-1, 3)
+    z2 = diag[DIAG_SLOTS["s"]]
+    # one Euler step from W_f = 0: W_f = dt Gamma S_f z2^T, rank one with columns along z2
+    col_ratio = wf[0] / z2
+    np.testing.assert_allclose(col_ratio, col_ratio[0], rtol=1e-10)
+    assert col_ratio[0] > 0
+
+
+@pytest.mark.parametrize("option, value", [
+    ("virtual_gain", -1.0), ("feedback_gain", float("nan")), ("critic_rate_1", -0.1),
+    ("identifier", "yes"), ("identifier_gain", -1.0), ("identifier_neurons", 0),
+    ("identifier_rbf_width", 0.0), ("virtual_derivative", "magic"),
+    ("nominal_inertia", (1.0, 2.0)), ("nominal_coriolis_damping", 1), ("n_neurons", 2.5),
+    ("tau_max", (80.0, -1.0, 5.0)), ("sample_time", 0.0),
+])
+def test_bad_options_name_the_option(option, value):
+    with pytest.raises(ConfigError, match=option):
+        BORLController(**{option: value})
+
+
+def test_settings_rebuild_and_registry():
+    c = make_controller("b-orl", identifier_gain=7.0, nominal_coriolis_damping=True)
+    twin = BORLController(**c.settings())
+    np.testing.assert_array_equal(twin.params_vector(), c.params_vector())
+    assert c.settings()["identifier_gain"] == 7.0
+
+
+def test_short_paper_run():
+    res = auvtrack.simulate(auvtrack.scenarios.paper(controller="b-orl", duration=5.0))
+    assert res.status == "ok"
+    assert res.controller == "b-orl"
+    assert np.isfinite(res.wa_norm).all() and np.isfinite(res.f_hat).all()
+    assert np.abs(res.tau).max() <= 80.0
+    # the initial 5.4 m offset is mostly gone after 5 s
+    z = auvtrack.metrics.comprehensive_error(res)
+    assert z[0] > 5.0 and z[-1] < 2.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("noise", [False, True])
+def test_paper_run_90s(noise):
+    res = auvtrack.simulate(auvtrack.scenarios.paper(controller="b-orl", sensor_noise=noise))
+    assert res.status == "ok"
+    z = auvtrack.metrics.comprehensive_error(res)
+    assert z[-1] < 0.01            # observed 0.0005
+    assert z[res.t > 10.0].max() < 0.1   # observed 0.018
+    assert np.abs(res.nu).max() < 10.0
+    iae = auvtrack.metrics.iae(res, 10.0)
+    assert np.all(iae < 0.2)       # observed [0.040 0.025 0.016] clean, [0.048 0.036 0.016] noisy
