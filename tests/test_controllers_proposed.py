@@ -146,3 +146,22 @@ def test_settings_round_trip():
     ctrl = ProposedController(feedback_gain=4.0, n_neurons=8)
     again = ProposedController(**ctrl.settings())
     np.testing.assert_array_equal(again.params_vector(), ctrl.params_vector())
+
+
+def test_compensation_option_adds_the_certainty_equivalent_term():
+    """feedforward=True (not in the paper) adds -Lambda e_dot - f_hat + eta_d_ddot to delta_m."""
+    eta, nu = np.array([0.2, -0.1, 0.05]), np.array([0.5, 0.1, 0.0])
+    ref = np.array([0.0, 0.0, 0.0, 1.0, 0.2, 0.01, 0.0, -0.1, 0.003])
+    plain, comp = ProposedController(exploration=False), ProposedController(
+        exploration=False, feedforward=True)
+    for c in (plain, comp):
+        c.reset(eta, nu)
+        c.state[c.state_layout()["f_hat"]] = [0.3, -0.2, 0.1]
+    plain.step(0.0, eta, nu, ref[:3], ref[3:6], ref[6:])
+    comp.step(0.0, eta, nu, ref[:3], ref[3:6], ref[6:])
+    e_dot = _rot(eta[2]) @ nu - ref[3:6]
+    extra = -1.2 * e_dot - np.array([0.3, -0.2, 0.1]) + ref[6:]
+    np.testing.assert_allclose(comp.diagnostics_dict()["delta_m"],
+                               plain.diagnostics_dict()["delta_m"] + extra, rtol=1e-12)
+    # the critic is the same: the printed laws do not see the compensation
+    assert comp.diagnostics_dict()["e_c"] == plain.diagnostics_dict()["e_c"]

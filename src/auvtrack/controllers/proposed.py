@@ -32,8 +32,10 @@ P_VEL_OBS = 31      # 1: s uses the ESO velocity x2_hat, 0: measured R nu
 P_EXPLORE = 32      # gain on the exploration signal n(t) (1 = paper, 0 = off)
 P_AUX_START = 33    # 1: below kappa chi' = -K_chi chi + 2 dDelta; 0: chi' = 0 as printed
 P_AUX_IMPLICIT = 34  # 1: semi-implicit update of the chi decay terms; 0: explicit Euler
-P_N = 35            # number of neurons N
-P_CENTRES = 36      # (N) RBF centre offsets
+P_FEEDFORWARD = 35  # 1: add -Lambda e_dot - f_hat + eta_d_ddot to delta_m (not in the paper)
+P_ESO_APPLIED = 36  # 1: ESO input R M_hat^-1 sat(delta_c) instead of delta_m of eq. (29)
+P_N = 37            # number of neurons N
+P_CENTRES = 38      # (N) RBF centre offsets
 
 # --- state vector layout ----------------------------------------------------
 X_ESO = 0           # (9) x1_hat, x2_hat, x3_hat, eq. (10)
@@ -126,6 +128,13 @@ def proposed_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
               + (2.0 * ks * s2 + gc2) * xi2)
            - gamma * wcphi)
     j_hat = ks * ss + wcphi          # eq. (28)
+    if p[P_FEEDFORWARD] != 0.0:
+        # option, not in the paper: certainty-equivalent compensation of the ESO estimate and
+        # the reference acceleration, -Lambda e_dot - f_hat + eta_d_ddot = xi + delta_m; the
+        # critic and actor keep the printed laws (computed above from eq. 29)
+        dm0 += xi0 + dm0
+        dm1 += xi1 + dm1
+        dm2 += xi2 + dm2
 
     # pass 2: regressor below eq. (34), sigma_j = -(d phi_j / d s) . xi - gamma phi_j
     sig2 = 0.0
@@ -197,12 +206,19 @@ def proposed_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
                 x[X_CHI + i] = (ch + dt * 2.0 * d) / (1.0 + dt * kk)
             else:
                 x[X_CHI + i] = ch + dt * (-kk * ch + 2.0 * d)
+    if p[P_ESO_APPLIED] != 0.0:
+        # option: the input the vehicle actually got, in the ESO's model (7) with M_hat
+        ab0 = (tau_cmd[0] + dd0) / x[X_MHAT]
+        ab1 = (tau_cmd[1] + dd1) / x[X_MHAT + 1]
+        u0, u1, u2 = cp * ab0 - sp * ab1, sp * ab0 + cp * ab1, (tau_cmd[2] + dd2) / x[X_MHAT + 2]
+    else:
+        u0, u1, u2 = dm0, dm1, dm2
     # eq. (38): adaptive inertia estimate
     x[X_MHAT] -= dt * p[P_PSI] * (dm0 * s0 + p[P_OMEGA] * x[X_MHAT])
     x[X_MHAT + 1] -= dt * p[P_PSI + 1] * (dm1 * s1 + p[P_OMEGA + 1] * x[X_MHAT + 1])
     x[X_MHAT + 2] -= dt * p[P_PSI + 2] * (dm2 * s2 + p[P_OMEGA + 2] * x[X_MHAT + 2])
-    # eq. (10): the ESO sees delta_m held over [t, t + dt]
-    eso_update(x[X_ESO:X_ESO + 9], eta_m, (dm0, dm1, dm2), p[P_BETA:P_BETA + 9], dt)
+    # eq. (10): the ESO sees its input held over [t, t + dt]
+    eso_update(x[X_ESO:X_ESO + 9], eta_m, (u0, u1, u2), p[P_BETA:P_BETA + 9], dt)
 
 
 class ProposedController(Controller):
@@ -255,6 +271,16 @@ class ProposedController(Controller):
         Add n(t) of Section 4 to the surge and sway force for the whole run.
     velocity_source : {"measured", "observer"}
         Velocity in s: measured omega = R nu (default) or the ESO estimate x2_hat.
+    eso_input : {"intermediate", "applied"}
+        The delta_m of eq. (10). "intermediate" (default): the law delta_m of eq. (29)
+        of this sample, the only delta_m the paper's controller knows. "applied":
+        R(psi) M_hat^-1 sat(delta_c), what the vehicle actually received under the
+        controller's model, so saturation does not wind up f_hat.
+    feedforward : bool
+        Not in the paper (default False): add the certainty-equivalent term
+        -Lambda eta_e_dot - f_hat + eta_d_ddot to delta_m before eq. (37), so the
+        ESO estimate and the reference acceleration act on the vehicle directly
+        instead of only through the critic. Used in the report's ablation.
     tau_max : (3,)
         Limits the controller assumes in eq. (40) [N, N, N m]. Default (80, 80, 5).
     sample_time : float
@@ -270,7 +296,8 @@ class ProposedController(Controller):
                  aux_below_threshold="start", aux_update="semi-implicit", n_neurons=12,
                  rbf_low=-6.0, rbf_high=6.0, rbf_width=2.0, initial_critic_weight=0.1,
                  initial_actor_weight=0.1, initial_inertia=(10.0, 10.0, 1.0), exploration=True,
-                 velocity_source="measured", tau_max=(80.0, 80.0, 5.0), sample_time=0.001):
+                 velocity_source="measured", eso_input="intermediate", feedforward=False, tau_max=(80.0, 80.0, 5.0),
+                 sample_time=0.001):
         super().__init__(sample_time=sample_time)
         self.filter_gain = vector("filter_gain", filter_gain, 3, positive=True)
         self.feedback_gain = scalar("feedback_gain", feedback_gain, positive=True)
@@ -295,6 +322,10 @@ class ProposedController(Controller):
         if not isinstance(exploration, bool):
             raise ConfigError(f"exploration: expected true or false, got {exploration!r}")
         self.exploration = exploration
+        self.eso_input = choice("eso_input", eso_input, {"intermediate", "applied"})
+        if not isinstance(feedforward, bool):
+            raise ConfigError(f"feedforward: expected true or false, got {feedforward!r}")
+        self.feedforward = feedforward
         self.velocity_source = choice("velocity_source", velocity_source,
                                       {"measured", "observer"})
         self.tau_max = vector("tau_max", tau_max, 3, positive=True)
@@ -319,6 +350,8 @@ class ProposedController(Controller):
         p[P_EXPLORE] = 1.0 if self.exploration else 0.0
         p[P_AUX_START] = 1.0 if self.aux_below_threshold == "start" else 0.0
         p[P_AUX_IMPLICIT] = 1.0 if self.aux_update == "semi-implicit" else 0.0
+        p[P_FEEDFORWARD] = 1.0 if self.feedforward else 0.0
+        p[P_ESO_APPLIED] = 1.0 if self.eso_input == "applied" else 0.0
         p[P_N] = n
         p[P_CENTRES:] = self.basis.centres
         return p
@@ -356,6 +389,8 @@ class ProposedController(Controller):
             "initial_critic_weight": self.initial_critic_weight,
             "initial_actor_weight": self.initial_actor_weight,
             "initial_inertia": self.initial_inertia.tolist(), "exploration": self.exploration,
-            "velocity_source": self.velocity_source, "tau_max": self.tau_max.tolist(),
+            "velocity_source": self.velocity_source, "eso_input": self.eso_input,
+            "feedforward": self.feedforward,
+            "tau_max": self.tau_max.tolist(),
             "sample_time": self.sample_time,
         }

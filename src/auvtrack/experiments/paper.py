@@ -57,7 +57,8 @@ class RunSpec:
 
     name : file stem and key ("proposed+noise"); controller : registered name;
     noise : Remark 6 noise on; options : controller keyword options;
-    label : display name; group : "paper", "noise", "classical" or "matched".
+    label : display name; group : "paper", "noise", "classical", "matched" or
+    "ablation"; note : what a variant changes and why (matched and ablation rows).
     """
 
     name: str
@@ -66,6 +67,7 @@ class RunSpec:
     options: dict = field(default_factory=dict)
     label: str = ""
     group: str = "paper"
+    note: str = ""
 
 
 def _matched_inertia() -> tuple:
@@ -82,8 +84,29 @@ RUNS = (
     RunSpec("pid", "pid", label="PID", group="classical"),
     RunSpec("backstepping", "backstepping", label="Backstepping", group="classical"),
     RunSpec("proposed-matched", "proposed", False, {"initial_inertia": _matched_inertia()},
-            label="Proposed, M̂(0) = M (information-matched)", group="matched"),
+            label="Proposed, M̂(0) = M (information-matched)", group="matched",
+            note="The proposed controller with its inertia estimate started from the "
+                 "vehicle's nominal inertia, i.e. the model information L-ORL and B-ORL "
+                 "receive."),
+    RunSpec("proposed-compensated", "proposed", False,
+            {"feedforward": True, "eso_input": "applied"},
+            label="Proposed + compensation (ablation, not in the paper)", group="ablation",
+            note="Law (42) applies −K_s s − ½∇φᵀŴ_a only: the ESO estimate f̂ and the "
+                 "reference acceleration enter the critic's Bellman error but never the force. "
+                 "This variant adds the certainty-equivalent term −Λη̇_e − f̂ + η̈_d to δ_m and "
+                 "feeds the ESO the input the vehicle actually received, R M̂⁻¹ sat(δ_c) "
+                 "(with the printed ESO input, compensation winds up under saturation). Same "
+                 "M̂(0), no model information."),
+    RunSpec("l-orl-no-identifier", "l-orl", False, {"identifier": False},
+            label="L-ORL without identifier (ablation)", group="ablation",
+            note="L-ORL with its RBF identifier switched off: nominal inertia and "
+                 "feedback-linearisation only."),
+    RunSpec("b-orl-no-identifier", "b-orl", False, {"identifier": False},
+            label="B-ORL without identifier (ablation)", group="ablation",
+            note="B-ORL with its RBF identifier switched off."),
 )
+ABLATION_ROWS = ("proposed", "proposed-matched", "proposed-compensated", "l-orl",
+                 "l-orl-no-identifier", "b-orl", "b-orl-no-identifier")
 
 
 # --------------------------------------------------------------------------- helpers
@@ -257,6 +280,9 @@ REDUCTION_COLUMNS = [("channel", "channel"), ("versus", "vs"),
                      ("ours_pct", "ours [%]"),
                      ("paper_conventional_pct", "paper, (other−prop)/other [%]"),
                      ("ours_conventional_pct", "ours, (other−prop)/other [%]")]
+ABLATION_COLUMNS = [("method", "Method"), ("status", "status")] + [
+    (f"iae_{c}", f"IAE {lab} [{unit}]")
+    for c, lab, unit in zip(CHANNELS, ("x", "y", "ψ"), ("m s", "m s", "rad s"))]
 EXTRA_COLUMNS = ([("method", "Method"), ("status", "status")]
                  + [(k, k) for k in EXTRA_KEYS] + [("wall_time_s", "wall [s]")])
 
@@ -363,6 +389,43 @@ def findings(tables: dict, records: dict) -> list[str]:
                                                             if better else ""))
             out.append(s + ".")
     ex = {r["run"]: r for r in tables["table_extra"]}
+    for c in CHANNELS:
+        vals = {LABELS[k]: ex[k][f"iae0_{c}"] for k in PAPER_CONTROLLERS
+                if k in ex and math.isfinite(ex[k][f"iae0_{c}"])}
+        if len(vals) >= 2:
+            theirs = _order({LABELS[k]: PAPER_TABLE1[k][CHANNELS.index(c)]
+                             for k in PAPER_CONTROLLERS if LABELS[k] in vals})
+            o = _order(vals)
+            out.append(f"From t0 = 0 (transient included), channel {c}: "
+                       + " < ".join(f"{k} {vals[k]:.3g}" for k in o)
+                       + (" — the same ordering as the paper's Table 1." if o == theirs else
+                          f" — the paper's Table 1 ordering is {' < '.join(theirs)}."))
+    ab = {r["run"]: r for r in tables.get("ablation", [])}
+    if "proposed-compensated" in ab and "proposed" in ab:
+        c_, p_ = ab["proposed-compensated"], ab["proposed"]
+        if all(math.isfinite(c_[f"iae_{c}"]) for c in CHANNELS):
+            s = ("Ablation: adding the compensation −Λη̇_e − f̂ + η̈_d to the proposed law "
+                 "(no model information) gives IAE " + ", ".join(
+                     f"{c_[f'iae_{c}']:.3g}" for c in CHANNELS) + " (x, y, ψ), "
+                 + ", ".join(f"{100 * (c_[f'iae_{c}'] / p_[f'iae_{c}'] - 1):+.0f} %"
+                             for c in CHANNELS) + " against the printed law")
+            for k in ("l-orl", "b-orl"):
+                if k in ab and all(math.isfinite(ab[k][f"iae_{c}"]) for c in CHANNELS):
+                    better = [c for c in CHANNELS if c_[f"iae_{c}"] < ab[k][f"iae_{c}"]]
+                    s += f"; better than {LABELS[k]} on {len(better)} of 3 channels"
+            if all(c_[f"iae_{c}"] < 0.5 * p_[f"iae_{c}"] for c in CHANNELS):
+                s += (". The compensation alone removes more than half of the proposed "
+                      "controller's IAE on every channel, so most of its gap to the baselines "
+                      "comes from this term missing in eq. (42), not from model knowledge")
+            out.append(s + ".")
+    for k in ("l-orl", "b-orl"):
+        nk = f"{k}-no-identifier"
+        if nk in ab and k in ab and all(math.isfinite(ab[nk][f"iae_{c}"]) for c in CHANNELS):
+            out.append(f"Ablation: {LABELS[k]} without its identifier gives IAE " + ", ".join(
+                f"{ab[nk][f'iae_{c}']:.3g}" for c in CHANNELS) + " (x, y, ψ), "
+                + ", ".join(f"{ab[nk][f'iae_{c}'] / ab[k][f'iae_{c}']:.1f}×" for c in CHANNELS)
+                + " its default; the proposed controller's is " + ", ".join(
+                    f"{ab['proposed'][f'iae_{c}']:.3g}" for c in CHANNELS) + ".")
     for k in ("pid", "backstepping"):
         if k in ex and ex[k]["status"] == "ok" and "proposed" in ex:
             ratios = [ex[k][f"iae_{c}"] / ex["proposed"][f"iae_{c}"] for c in CHANNELS]
@@ -391,7 +454,7 @@ def reproduce(out: Path, *, duration: float = 90.0, progress: bool = True, seed:
     ----------
     out : Path
         Output folder (created). Receives ``table1``, ``table2``, ``reductions``,
-        ``table_extra`` (``.csv`` and ``.md``), ``fig02_*.png`` ... ``fig11_*.png``,
+        ``table_extra``, ``ablation`` (``.csv`` and ``.md``), ``fig02_*.png`` ... ``fig11_*.png``,
         ``report.md``, ``report.html`` and ``runs/<name>.json``.
     duration : float
         Simulated time of each run [s]; the paper's is 90 s.
@@ -403,7 +466,7 @@ def reproduce(out: Path, *, duration: float = 90.0, progress: bool = True, seed:
     Returns
     -------
     dict
-        ``table1``, ``table2``, ``reductions``, ``table_extra`` (lists of row
+        ``table1``, ``table2``, ``reductions``, ``table_extra``, ``ablation`` (lists of row
         dicts), ``runs`` (run records by name), ``findings`` (statements),
         ``files`` (paths written) and ``elapsed_s``.
     """
@@ -443,12 +506,14 @@ def reproduce(out: Path, *, duration: float = 90.0, progress: bool = True, seed:
                                        ("l-orl+noise", "l-orl"), ("b-orl+noise", "b-orl")],
                              PAPER_TABLE2),
     }
+    tables["ablation"] = _iae_table(records, [(n, None) for n in ABLATION_ROWS], {})
     tables["reductions"] = _reductions(tables["table1"])
     tables["table_extra"] = _extra(records)
     md = {"table1": write_table(out, "table1", tables["table1"], TABLE1_COLUMNS),
           "table2": write_table(out, "table2", tables["table2"], TABLE1_COLUMNS),
           "reductions": write_table(out, "reductions", tables["reductions"], REDUCTION_COLUMNS),
-          "table_extra": write_table(out, "table_extra", tables["table_extra"], EXTRA_COLUMNS)}
+          "table_extra": write_table(out, "table_extra", tables["table_extra"], EXTRA_COLUMNS),
+          "ablation": write_table(out, "ablation", tables["ablation"], ABLATION_COLUMNS)}
 
     def pick(group_names):
         return {records[n]["label"]: results[n] for n in group_names if n in results}

@@ -19,8 +19,8 @@ import numpy as np
 from ..controllers import CONTROLLERS
 from ..scenarios import paper_noise
 from ..vehicles import paper_auv
-from .paper import (CHANNELS, EXTRA_COLUMNS, IAE_T0, REDUCTION_COLUMNS, RUNS, TABLE1_COLUMNS,
-                    fmt)
+from .paper import (ABLATION_COLUMNS, CHANNELS, EXTRA_COLUMNS, IAE_T0, REDUCTION_COLUMNS, RUNS,
+                    TABLE1_COLUMNS, fmt)
 
 DAMPING_BASIS = ("1", "|u|", "|v|", "|r|", "u²", "v²", "r²")
 DISTURBANCE_BASIS = ("1", "u", "v", "r", "u²", "v²", "r²", "u³", "v³", "r³", "sin u", "sin v",
@@ -200,24 +200,24 @@ def build_blocks(*, tables, records, findings, figures, timing, duration, seed) 
     seen = set()
     for spec in RUNS:
         rec = records.get(spec.name)
-        if rec is None or spec.noise or (spec.controller in seen and spec.group != "matched"):
+        variant = spec.group in ("matched", "ablation")
+        if rec is None or spec.noise or (spec.controller in seen and not variant):
             continue
         seen.add(spec.controller)
         B.append(("h3", rec["label"]))
-        if spec.group != "matched":
+        if not variant:
             B.append(("p", DESCRIPTIONS.get(spec.controller, "No description.")))
         else:
-            B.append(("p", "The proposed controller with its inertia estimate started from the "
-                           "vehicle's nominal inertia (options: " + ", ".join(
-                               f"{k} = {v}" for k, v in spec.options.items())
-                           + "), i.e. the model information L-ORL and B-ORL receive."))
+            B.append(("p", spec.note + " Options: " + ", ".join(
+                f"{k} = {v}" for k, v in spec.options.items()) + "."))
         if rec["status"] in ("unavailable", "error"):
             B.append(("p", f"Not run: {rec['message']}"))
             continue
         ctrl = dict(rec["settings"].get("controller", {}))
-        if spec.group == "matched":
-            ctrl = {k: v for k, v in ctrl.items() if prop.get(k) != v}
-            B.append(("p", "Settings that differ from the default proposed run:"))
+        if variant:
+            default = records.get(spec.controller, {}).get("settings", {}).get("controller", {})
+            ctrl = {k: v for k, v in ctrl.items() if default.get(k) != v}
+            B.append(("p", f"Settings that differ from the default {spec.controller} run:"))
         B.append(("table", ["setting", "value"], _kv_rows(ctrl)))
 
     # ---- tables
@@ -235,6 +235,10 @@ def build_blocks(*, tables, records, findings, figures, timing, duration, seed) 
                    "last two columns give the usual reduction relative to the other "
                    "controller, (IAE_other − IAE_proposed) / IAE_other."))
     B.append(_table_block(tables["reductions"], REDUCTION_COLUMNS))
+    B.append(("h2", "Where the difference comes from (ablations, not in the paper)"))
+    B.append(("p", f"IAE from t0 = {fmt(timing['t0'])} s. Each variant changes one thing; "
+                   "their settings are listed under Controllers."))
+    B.append(_table_block(tables["ablation"], ABLATION_COLUMNS))
     B.append(("h2", "All controllers, all metrics"))
     B.append(("p", f"iae_* from t0 = {fmt(timing['t0'])} s, iae0_* from 0 s, ise (squared "
                    "error integral), rms, peak |error| over [t0, end]; energy = ∫‖τ‖² dt of "
