@@ -16,6 +16,7 @@ eta' = omega, omega' = f(xi) + delta_m:
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 from numba import njit
@@ -27,7 +28,7 @@ from .base import Controller
 from .identifier import (PAPER_INERTIA, actor_critic_column, actor_critic_update, flag,
                          gaussian_basis, identifier_basis, identifier_update, known_dynamics,
                          net_output,
-                         nominal_vehicle_params, sum_squares)
+                         pack_shared, shared_settings, sum_squares)
 from .rbf import GaussianBasis
 
 # --- parameter vector layout ------------------------------------------------
@@ -287,21 +288,8 @@ class BORLController(Controller):
         p[P_GA1] = self.actor_rate_1
         p[P_GC2] = self.critic_rate_2
         p[P_GA2] = self.actor_rate_2
-        p[P_GF] = self.identifier_gain
-        p[P_SIGMA] = self.identifier_leakage
-        p[P_M:P_M + 3] = self.nominal_inertia
-        p[P_MINV:P_MINV + 3] = 1.0 / self.nominal_inertia
-        p[P_ID] = float(self.identifier)
-        p[P_MODEL] = float(self.nominal_coriolis_damping)
-        p[P_ROT] = float(self.kinematic_term)
         p[P_ADOT] = 1.0 if self.virtual_derivative == "analytic" else 0.0
-        p[P_WIDTH] = self.basis.width
-        p[P_FWIDTH] = self.identifier_basis.width
-        p[P_N] = n
-        p[P_NF] = nf
-        p[P_VP:P_VP + N_VEHICLE_PARAMS] = nominal_vehicle_params(self.nominal_inertia)
-        p[P_CENTRES:P_CENTRES + n] = self.basis.centres
-        p[P_CENTRES + n:] = self.identifier_basis.centres
+        pack_shared(self, p, sys.modules[__name__])
         return p
 
     def state_layout(self) -> dict:
@@ -322,23 +310,9 @@ class BORLController(Controller):
         return x
 
     def settings(self) -> dict:
-        return {
+        return {**shared_settings(self),
             "virtual_gain": self.virtual_gain, "feedback_gain": self.feedback_gain,
             "critic_rate_1": self.critic_rate_1, "actor_rate_1": self.actor_rate_1,
             "critic_rate_2": self.critic_rate_2, "actor_rate_2": self.actor_rate_2,
-            "n_neurons": self.basis.size, "rbf_low": self.basis.low,
-            "rbf_high": self.basis.high, "rbf_width": self.basis.width,
-            "initial_critic_weight": self.initial_critic_weight,
-            "initial_actor_weight": self.initial_actor_weight,
-            "identifier": self.identifier, "identifier_gain": self.identifier_gain,
-            "identifier_leakage": self.identifier_leakage,
-            "identifier_neurons": self.identifier_basis.size,
-            "identifier_rbf_low": self.identifier_basis.low,
-            "identifier_rbf_high": self.identifier_basis.high,
-            "identifier_rbf_width": self.identifier_basis.width,
             "virtual_derivative": self.virtual_derivative,
-            "kinematic_term": self.kinematic_term,
-            "nominal_inertia": self.nominal_inertia.tolist(),
-            "nominal_coriolis_damping": self.nominal_coriolis_damping,
-            "tau_max": self.tau_max.tolist(), "sample_time": self.sample_time,
         }

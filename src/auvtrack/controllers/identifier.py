@@ -25,7 +25,7 @@ import math
 
 from numba import njit
 
-from ..vehicles.dynamics import N_DAMPING_BASIS
+from ..vehicles.dynamics import N_DAMPING_BASIS, N_VEHICLE_PARAMS
 
 # offset of the damping coefficients inside a packed vehicle vector (vehicles.dynamics.pack)
 _VP_DAMPING = 3
@@ -241,3 +241,47 @@ def identifier_basis(size, low, high, width):
         msg = str(exc).replace("n_neurons", "identifier_neurons").replace(
             "rbf_", "identifier_rbf_")
         raise ConfigError(msg) from None
+
+
+def pack_shared(ctrl, p, layout) -> None:
+    """Write the options L-ORL and B-ORL share into their parameter vector ``p``.
+
+    ``layout`` is the controller's module: it names the offsets P_GF, P_SIGMA,
+    P_M, P_MINV, P_ID, P_MODEL, P_ROT, P_WIDTH, P_FWIDTH, P_N, P_NF, P_VP and
+    P_CENTRES (network centres, then identifier centres).
+    """
+    n, nf = ctrl.basis.size, ctrl.identifier_basis.size
+    p[layout.P_GF] = ctrl.identifier_gain
+    p[layout.P_SIGMA] = ctrl.identifier_leakage
+    p[layout.P_M:layout.P_M + 3] = ctrl.nominal_inertia
+    p[layout.P_MINV:layout.P_MINV + 3] = 1.0 / ctrl.nominal_inertia
+    p[layout.P_ID] = float(ctrl.identifier)
+    p[layout.P_MODEL] = float(ctrl.nominal_coriolis_damping)
+    p[layout.P_ROT] = float(ctrl.kinematic_term)
+    p[layout.P_WIDTH] = ctrl.basis.width
+    p[layout.P_FWIDTH] = ctrl.identifier_basis.width
+    p[layout.P_N] = n
+    p[layout.P_NF] = nf
+    p[layout.P_VP:layout.P_VP + N_VEHICLE_PARAMS] = nominal_vehicle_params(ctrl.nominal_inertia)
+    p[layout.P_CENTRES:layout.P_CENTRES + n] = ctrl.basis.centres
+    p[layout.P_CENTRES + n:layout.P_CENTRES + n + nf] = ctrl.identifier_basis.centres
+
+
+def shared_settings(ctrl) -> dict:
+    """The settings L-ORL and B-ORL share (networks, identifier, model knowledge, limits)."""
+    return {
+        "n_neurons": ctrl.basis.size, "rbf_low": ctrl.basis.low,
+        "rbf_high": ctrl.basis.high, "rbf_width": ctrl.basis.width,
+        "initial_critic_weight": ctrl.initial_critic_weight,
+        "initial_actor_weight": ctrl.initial_actor_weight,
+        "identifier": ctrl.identifier, "identifier_gain": ctrl.identifier_gain,
+        "identifier_leakage": ctrl.identifier_leakage,
+        "identifier_neurons": ctrl.identifier_basis.size,
+        "identifier_rbf_low": ctrl.identifier_basis.low,
+        "identifier_rbf_high": ctrl.identifier_basis.high,
+        "identifier_rbf_width": ctrl.identifier_basis.width,
+        "kinematic_term": ctrl.kinematic_term,
+        "nominal_inertia": ctrl.nominal_inertia.tolist(),
+        "nominal_coriolis_damping": ctrl.nominal_coriolis_damping,
+        "tau_max": ctrl.tau_max.tolist(), "sample_time": ctrl.sample_time,
+    }

@@ -13,6 +13,7 @@ dJ^o/dX in R^6, so W_c, W_a are N x 6 ("every matrix doubles in order").
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 import scipy.linalg
@@ -24,7 +25,7 @@ from ..vehicles.dynamics import N_VEHICLE_PARAMS
 from .base import Controller
 from .identifier import (PAPER_INERTIA, actor_critic_update, flag, gaussian_basis,
                          identifier_basis, identifier_update, known_dynamics, net_output,
-                         nominal_vehicle_params, sum_squares)
+                         pack_shared, shared_settings, sum_squares)
 from .rbf import GaussianBasis
 
 # --- parameter vector layout ------------------------------------------------
@@ -263,21 +264,8 @@ class LORLController(Controller):
         p[P_RINV:P_RINV + 3] = 1.0 / self.control_weight
         p[P_GC] = self.critic_rate
         p[P_GA] = self.actor_rate
-        p[P_GF] = self.identifier_gain
-        p[P_SIGMA] = self.identifier_leakage
-        p[P_M:P_M + 3] = self.nominal_inertia
-        p[P_MINV:P_MINV + 3] = 1.0 / self.nominal_inertia
-        p[P_ID] = float(self.identifier)
-        p[P_MODEL] = float(self.nominal_coriolis_damping)
-        p[P_ROT] = float(self.kinematic_term)
         p[P_IDERR] = 1.0 if self.identifier_error == "riccati" else 0.0
-        p[P_WIDTH] = self.basis.width
-        p[P_FWIDTH] = self.identifier_basis.width
-        p[P_N] = n
-        p[P_NF] = nf
-        p[P_VP:P_VP + N_VEHICLE_PARAMS] = nominal_vehicle_params(self.nominal_inertia)
-        p[P_CENTRES:P_CENTRES + n] = self.basis.centres
-        p[P_CENTRES + n:] = self.identifier_basis.centres
+        pack_shared(self, p, sys.modules[__name__])
         return p
 
     def state_layout(self) -> dict:
@@ -295,24 +283,10 @@ class LORLController(Controller):
         return x
 
     def settings(self) -> dict:
-        return {
+        return {**shared_settings(self),
             "position_weight": self.position_weight.tolist(),
             "velocity_weight": self.velocity_weight.tolist(),
             "control_weight": self.control_weight.tolist(),
             "critic_rate": self.critic_rate, "actor_rate": self.actor_rate,
-            "n_neurons": self.basis.size, "rbf_low": self.basis.low,
-            "rbf_high": self.basis.high, "rbf_width": self.basis.width,
-            "initial_critic_weight": self.initial_critic_weight,
-            "initial_actor_weight": self.initial_actor_weight,
-            "identifier": self.identifier, "identifier_gain": self.identifier_gain,
-            "identifier_leakage": self.identifier_leakage,
             "identifier_error": self.identifier_error,
-            "identifier_neurons": self.identifier_basis.size,
-            "identifier_rbf_low": self.identifier_basis.low,
-            "identifier_rbf_high": self.identifier_basis.high,
-            "identifier_rbf_width": self.identifier_basis.width,
-            "kinematic_term": self.kinematic_term,
-            "nominal_inertia": self.nominal_inertia.tolist(),
-            "nominal_coriolis_damping": self.nominal_coriolis_damping,
-            "tau_max": self.tau_max.tolist(), "sample_time": self.sample_time,
         }
