@@ -21,13 +21,3 @@ def body_to_inertial(psi, vb, out):
     out[0] = c * vb[0] - s * vb[1]
     out[1] = s * vb[0] + c * vb[1]
     out[2] = vb[2]
-
-
-@njit(cache=True, inline="always")
-def inertial_to_body(psi, vi, out):
-    """out = R(psi)^T vi, the inverse transformation R^{-1} = R^T (eq. 37)."""
-    c = math.cos(psi)
-    s = math.sin(psi)
-    out[0] = c * vi[0] + s * vi[1]
-    out[1] = -s * vi[0] + c * vi[1]
-    out[2] = vi[2]
