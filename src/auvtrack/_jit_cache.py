@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import shutil
 from pathlib import Path
 
 import numba
@@ -27,6 +28,21 @@ def source_digest(root: Path) -> str:
     return h.hexdigest()[:12]
 
 
+KEEP = 5
+"""How many source versions keep their compiled code (the most recently used ones)."""
+
+
+def prune(base: Path, keep: int = KEEP) -> None:
+    """Remove all but the ``keep`` most recently used cache directories under ``base``."""
+    try:
+        dirs = sorted((d for d in base.iterdir() if d.is_dir()), key=lambda d: d.stat().st_mtime,
+                      reverse=True)
+    except OSError:
+        return
+    for old in dirs[keep:]:
+        shutil.rmtree(old, ignore_errors=True)
+
+
 def configure() -> str:
     """Point numba's cache at a per-source-hash directory; return the directory."""
     if os.environ.get("NUMBA_CACHE_DIR"):
@@ -35,8 +51,10 @@ def configure() -> str:
     target = base / source_digest(Path(__file__).parent)
     try:
         target.mkdir(parents=True, exist_ok=True)
+        os.utime(target)  # "recently used", for prune()
     except OSError:
         return numba.config.CACHE_DIR  # read-only home: numba's own default
+    prune(base)
     numba.config.CACHE_DIR = str(target)
     return str(target)
 
