@@ -13,7 +13,7 @@ from auvtrack.experiments import reproduce
 from auvtrack.scenarios import paper
 from auvtrack.sim import simulate
 
-TABLES = ("table1", "table2", "reductions", "table_extra")
+TABLES = ("table1", "table2", "reductions", "table_extra", "ablation", "sensitivity")
 
 
 @pytest.fixture(scope="module")
@@ -66,6 +66,22 @@ def test_table_shapes_and_values(short):
         assert np.isfinite(extra[k])
     assert extra["iae0_x"] > extra["iae_x"] > 0  # the transient counts from t = 0
     assert 0 < extra["saturated_x"] < 1  # the start saturates surge (Fig. 7)
+
+
+def test_ablation_and_sensitivity_tables(short):
+    _, tab = short
+    assert [r["run"] for r in tab["ablation"]] == list(exp.ABLATION_ROWS)
+    sens = tab["sensitivity"]
+    assert [(r["option"]) for r in sens] == [o for o, _, _ in exp.SENSITIVITY]
+    base = {r["run"]: r for r in tab["table1"]}["proposed"]
+    for r in sens:
+        for c in exp.CHANNELS:
+            if r["status"] == "ok":
+                assert r[f"change_{c}"] == pytest.approx(100 * (r[f"iae_{c}"] / base[f"iae_{c}"]
+                                                                - 1))
+    # the printed eq. (41) below kappa never starts chi: same run as far as chi stays tiny
+    hold = next(r for r in sens if r["option"] == "aux_below_threshold")
+    assert abs(hold["change_x"]) < 1.0
 
 
 def test_paper_reductions_formula():

@@ -105,6 +105,52 @@ RUNS = (
             label="B-ORL without identifier (ablation)", group="ablation",
             note="B-ORL with its RBF identifier switched off."),
 )
+# One change at a time to a choice the paper leaves open (DESIGN.md section 3), for the
+# proposed controller: (option, value, why this alternative)
+SENSITIVITY = (
+    ("exploration", False, "no exploration signal n(t)"),
+    ("aux_below_threshold", "hold", "eq. (41) as printed below kappa: chi stays 0"),
+    ("aux_update", "euler", "explicit Euler for eq. (41)"),
+    ("velocity_source", "observer", "s from the ESO velocity x2_hat (output feedback)"),
+    ("eso_input", "applied", "ESO fed R M_hat^-1 sat(delta_c)"),
+    ("initial_inertia", (5.0, 5.0, 0.5), "M_hat(0) halved"),
+    ("initial_inertia", (20.0, 20.0, 2.0), "M_hat(0) doubled"),
+    ("rbf_width", 1.0, "narrower basis"),
+    ("rbf_width", 4.0, "wider basis"),
+    ("aux_threshold", 0.1, "kappa ten times larger"),
+    ("sample_time", 0.01, "controller sampled every 10 ms (plant still at 1 ms)"),
+)
+RUNS = RUNS + tuple(
+    RunSpec(f"sensitivity-{i:02d}", "proposed", False, {opt: val},
+            label=f"{opt} = {val}", group="sensitivity", note=why)
+    for i, (opt, val, why) in enumerate(SENSITIVITY))
+SENSITIVITY_COLUMNS = [("option", "option"), ("value", "value"), ("why", "alternative"),
+                       ("status", "status")] + [
+    (k, f"{h} {lab}") for c, lab in zip(CHANNELS, ("x", "y", "ψ"))
+    for k, h in ((f"iae_{c}", "IAE"), (f"change_{c}", "change [%]"))]
+
+
+def _sensitivity(records: dict) -> list[dict]:
+    base = records.get("proposed")
+    rows = []
+    for spec in RUNS:
+        rec = records.get(spec.name)
+        if spec.group != "sensitivity" or rec is None:
+            continue
+        (opt, val), = spec.options.items()
+        row = {"run": spec.name, "option": opt, "value": str(list(val) if isinstance(val, tuple)
+                                                             else val),
+               "why": spec.note, "status": rec["status"]}
+        for i, c in enumerate(CHANNELS):
+            v = _num(rec["iae"][i])
+            b = _num(base["iae"][i]) if base else float("nan")
+            row[f"iae_{c}"] = v
+            row[f"change_{c}"] = 100 * (v / b - 1) if math.isfinite(v) and math.isfinite(b) \
+                else float("nan")
+        rows.append(row)
+    return rows
+
+
 ABLATION_ROWS = ("proposed", "proposed-matched", "proposed-compensated", "l-orl",
                  "l-orl-no-identifier", "b-orl", "b-orl-no-identifier")
 
@@ -426,6 +472,19 @@ def findings(tables: dict, records: dict) -> list[str]:
                 + ", ".join(f"{ab[nk][f'iae_{c}'] / ab[k][f'iae_{c}']:.1f}×" for c in CHANNELS)
                 + " its default; the proposed controller's is " + ", ".join(
                     f"{ab['proposed'][f'iae_{c}']:.3g}" for c in CHANNELS) + ".")
+    sens = [r for r in tables.get("sensitivity", []) if r["status"] == "ok"]
+    if sens:
+        big = [r for r in sens if any(abs(r[f"change_{c}"]) > 10 for c in CHANNELS)]
+        s = (f"Sensitivity: of {len(sens)} single changes to choices the paper leaves open, "
+             f"{len(big)} move an IAE by more than 10 %")
+        if big:
+            s += ": " + "; ".join(
+                f"{r['option']} = {r['value']} (" + ", ".join(
+                    f"{c} {r[f'change_{c}']:+.0f} %" for c in CHANNELS) + ")" for r in big)
+        out.append(s + ".")
+    failed = [r for r in tables.get("sensitivity", []) if r["status"] != "ok"]
+    for r in failed:
+        out.append(f"Sensitivity run {r['option']} = {r['value']} ended {r['status']}.")
     for k in ("pid", "backstepping"):
         if k in ex and ex[k]["status"] == "ok" and "proposed" in ex:
             ratios = [ex[k][f"iae_{c}"] / ex["proposed"][f"iae_{c}"] for c in CHANNELS]
@@ -454,7 +513,7 @@ def reproduce(out: Path, *, duration: float = 90.0, progress: bool = True, seed:
     ----------
     out : Path
         Output folder (created). Receives ``table1``, ``table2``, ``reductions``,
-        ``table_extra``, ``ablation`` (``.csv`` and ``.md``), ``fig02_*.png`` ... ``fig11_*.png``,
+        ``table_extra``, ``ablation``, ``sensitivity`` (``.csv`` and ``.md``), ``fig02_*.png`` ... ``fig11_*.png``,
         ``report.md``, ``report.html`` and ``runs/<name>.json``.
     duration : float
         Simulated time of each run [s]; the paper's is 90 s.
@@ -507,13 +566,16 @@ def reproduce(out: Path, *, duration: float = 90.0, progress: bool = True, seed:
                              PAPER_TABLE2),
     }
     tables["ablation"] = _iae_table(records, [(n, None) for n in ABLATION_ROWS], {})
+    tables["sensitivity"] = _sensitivity(records)
     tables["reductions"] = _reductions(tables["table1"])
     tables["table_extra"] = _extra(records)
     md = {"table1": write_table(out, "table1", tables["table1"], TABLE1_COLUMNS),
           "table2": write_table(out, "table2", tables["table2"], TABLE1_COLUMNS),
           "reductions": write_table(out, "reductions", tables["reductions"], REDUCTION_COLUMNS),
           "table_extra": write_table(out, "table_extra", tables["table_extra"], EXTRA_COLUMNS),
-          "ablation": write_table(out, "ablation", tables["ablation"], ABLATION_COLUMNS)}
+          "ablation": write_table(out, "ablation", tables["ablation"], ABLATION_COLUMNS),
+          "sensitivity": write_table(out, "sensitivity", tables["sensitivity"],
+                                     SENSITIVITY_COLUMNS)}
 
     def pick(group_names):
         return {records[n]["label"]: results[n] for n in group_names if n in results}
@@ -538,4 +600,4 @@ def reproduce(out: Path, *, duration: float = 90.0, progress: bool = True, seed:
 
 
 __all__ = ["reproduce", "RUNS", "RunSpec", "PAPER_TABLE1", "PAPER_TABLE2", "PAPER_REDUCTIONS",
-           "findings", "run_one", "IAE_T0"]
+           "findings", "run_one", "IAE_T0", "SENSITIVITY"]

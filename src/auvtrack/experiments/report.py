@@ -20,7 +20,7 @@ from ..controllers import CONTROLLERS
 from ..scenarios import paper_noise
 from ..vehicles import paper_auv
 from .paper import (ABLATION_COLUMNS, CHANNELS, EXTRA_COLUMNS, IAE_T0, REDUCTION_COLUMNS, RUNS,
-                    TABLE1_COLUMNS, fmt)
+                    SENSITIVITY_COLUMNS, TABLE1_COLUMNS, fmt)
 
 DAMPING_BASIS = ("1", "|u|", "|v|", "|r|", "u²", "v²", "r²")
 DISTURBANCE_BASIS = ("1", "u", "v", "r", "u²", "v²", "r²", "u³", "v³", "r³", "sin u", "sin v",
@@ -201,6 +201,8 @@ def build_blocks(*, tables, records, findings, figures, timing, duration, seed) 
     for spec in RUNS:
         rec = records.get(spec.name)
         variant = spec.group in ("matched", "ablation")
+        if spec.group == "sensitivity":
+            continue  # one option each, listed in their own table
         if rec is None or spec.noise or (spec.controller in seen and not variant):
             continue
         seen.add(spec.controller)
@@ -239,6 +241,11 @@ def build_blocks(*, tables, records, findings, figures, timing, duration, seed) 
     B.append(("p", f"IAE from t0 = {fmt(timing['t0'])} s. Each variant changes one thing; "
                    "their settings are listed under Controllers."))
     B.append(_table_block(tables["ablation"], ABLATION_COLUMNS))
+    B.append(("h2", "Sensitivity to the choices the paper leaves open"))
+    B.append(("p", "The proposed controller with one open choice changed at a time; change = "
+                   "IAE / IAE of the default run − 1. The defaults are in the table 'Defaults "
+                   "where the paper is silent'."))
+    B.append(_table_block(tables["sensitivity"], SENSITIVITY_COLUMNS))
     B.append(("h2", "All controllers, all metrics"))
     B.append(("p", f"iae_* from t0 = {fmt(timing['t0'])} s, iae0_* from 0 s, ise (squared "
                    "error integral), rms, peak |error| over [t0, end]; energy = ∫‖τ‖² dt of "
