@@ -54,7 +54,7 @@ def test_thin_keeps_extremes():
     t = np.linspace(0.0, 10.0, 100_001)
     y = np.sin(t)
     y[54_321] = 7.0
-    tt, yy = plots._thin(t, y, max_points=1000)
+    tt, yy = plots.style._thin(t, y, max_points=1000)
     assert len(tt) <= 1100
     assert yy.max() == 7.0 and yy.min() == pytest.approx(-1.0, abs=1e-6)
     assert np.all(np.diff(tt) >= 0)
@@ -72,7 +72,6 @@ def test_paper_figures_have_titles_and_units(short_run, tmp_path):
         assert fig._suptitle.get_text().startswith(f"Fig. {i}:")
         assert "[" in fig.axes[0].get_ylabel()
         assert any("[" in a.get_xlabel() for a in fig.axes)  # t [s] or x [m]
-        plots.plt.close(fig)
     paths = plots.paper_figures(res, res, tmp_path)
     assert [p.name[:5] for p in paths] == [f"fig{i:02d}" for i in range(2, 12)]
 

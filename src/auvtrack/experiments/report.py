@@ -11,7 +11,6 @@ from __future__ import annotations
 import base64
 import datetime as _dt
 import html
-import math
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +18,7 @@ import numpy as np
 from ..controllers import CONTROLLERS
 from ..scenarios import paper_noise
 from ..vehicles import paper_auv
-from .paper import (ABLATION_COLUMNS, CHANNELS, EXTRA_COLUMNS, IAE_T0, REDUCTION_COLUMNS, RUNS,
+from .paper import (ABLATION_COLUMNS, EXTRA_COLUMNS, IAE_T0, REDUCTION_COLUMNS, RUNS,
                     SENSITIVITY_COLUMNS, TABLE1_COLUMNS, fmt)
 
 DAMPING_BASIS = ("1", "|u|", "|v|", "|r|", "u²", "v²", "r²")

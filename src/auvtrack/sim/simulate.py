@@ -7,7 +7,7 @@ from typing import Callable
 import numpy as np
 
 from ..controllers.base import DIAG_SLOTS, N_DIAG
-from .loop import STATUS_BOUND, STATUS_NONFINITE, compiled_loop
+from .loop import STATUS_NONFINITE, compiled_loop
 from .result import Result
 
 

@@ -1,0 +1,127 @@
+"""Shared look of the figures: colours, labels, thinning, insets, saving."""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+from matplotlib.figure import Figure
+
+
+def subplots(*args, figsize=None, **kwargs):
+    """(figure, axes) like ``pyplot.subplots``, without pyplot's global state or backend."""
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(*args, **kwargs)
+
+
+DPI = 110
+MAX_POINTS = 4000
+CHANNELS = (("x", "m"), ("y", "m"), (r"\psi", "rad"))
+LABELS = {"proposed": "Proposed", "l-orl": "L-ORL", "b-orl": "B-ORL", "pid": "PID",
+          "backstepping": "Backstepping"}
+COLORS = {"Proposed": "tab:red", "L-ORL": "tab:blue", "B-ORL": "tab:green", "PID": "tab:purple",
+          "Backstepping": "tab:brown", "desired": "black"}
+PAPER_ORDER = ("proposed", "l-orl", "b-orl")
+
+
+# --------------------------------------------------------------------------- helpers
+def label_of(res) -> str:
+    """Display name of a result's controller ("L-ORL" for "l-orl")."""
+    return LABELS.get(res.controller, res.controller or "run")
+
+
+def _as_mapping(results) -> dict:
+    if hasattr(results, "t") and hasattr(results, "eta"):
+        results = [results]
+    if isinstance(results, Mapping):
+        return dict(results)
+    out = {}
+    for r in results:
+        name = label_of(r)
+        while name in out:
+            name += "'"
+        out[name] = r
+    return out
+
+
+def _color(label, i):
+    return COLORS.get(label, f"C{i % 10}")
+
+
+def _legend_label(label, res) -> str:
+    if getattr(res, "status", "ok") != "ok":
+        return f"{label} (diverged at {res.t_stop:.1f} s)"
+    return label
+
+
+def _thin(t, y, max_points=MAX_POINTS):
+    """Thin (t, y) to about max_points, keeping each bucket's min and max."""
+    t = np.asarray(t)
+    y = np.asarray(y)
+    n = t.shape[0]
+    if n <= max_points:
+        return t, y
+    b = max(int(np.ceil(2 * n / max_points)), 2)
+    m = (n // b) * b
+    tb = t[:m].reshape(-1, b)
+    yb = y[:m].reshape(-1, b)
+    with np.errstate(invalid="ignore"):
+        safe = np.where(np.isnan(yb), 0.0, yb)
+        i_min = np.argmin(safe, axis=1)
+        i_max = np.argmax(safe, axis=1)
+    rows = np.arange(yb.shape[0])
+    lo, hi = np.minimum(i_min, i_max), np.maximum(i_min, i_max)
+    tt = np.stack([tb[rows, lo], tb[rows, hi]], 1).ravel()
+    yy = np.stack([yb[rows, lo], yb[rows, hi]], 1).ravel()
+    if m < n:
+        tt = np.concatenate([tt, t[m:]])
+        yy = np.concatenate([yy, y[m:]])
+    return tt, yy
+
+
+def _plot(ax, t, y, **kw):
+    tt, yy = _thin(t, y)
+    return ax.plot(tt, yy, **kw)
+
+
+def _all_nan(*arrays) -> bool:
+    return all(np.asarray(a).size == 0 or np.all(~np.isfinite(np.asarray(a, dtype=float)))
+               for a in arrays)
+
+
+def _finish(fig, title):
+    # fixed margins instead of tight_layout: as readable here and ~3x faster to draw
+    fig.suptitle(title)
+    lines = title.count("\n") + 1
+    h = fig.get_figheight()
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.5 / h + 0.03,
+                        top=1.0 - (0.3 + 0.25 * lines) / h, hspace=0.18)
+    return fig
+
+
+def desired_body_velocity(res) -> np.ndarray:
+    """nu_d = R(psi_d)^T eta_d_dot: desired [u, v, r] [m/s, m/s, rad/s]; (n, 3)."""
+    psi = res.eta_d[:, 2]
+    c, s = np.cos(psi), np.sin(psi)
+    xd, yd, rd = res.eta_d_dot.T
+    return np.stack([c * xd + s * yd, -s * xd + c * yd, rd], 1)
+
+
+def _inset(ax, bounds=(0.45, 0.5, 0.5, 0.42)):
+    axi = ax.inset_axes(bounds)
+    axi.tick_params(labelsize=7)
+    axi.grid(alpha=0.3)
+    return axi
+
+
+def _steady_ylim(axi, arrays, t_arrays, t0):
+    vals = [np.abs(a[t >= t0]) for a, t in zip(arrays, t_arrays) if np.any(t >= t0)]
+    vals = [v[np.isfinite(v)] for v in vals]
+    vals = [v for v in vals if v.size]
+    if vals:
+        m = max(float(v.max()) for v in vals)
+        if m > 0:
+            axi.set_ylim(-1.1 * m, 1.1 * m)
+
+
+# --------------------------------------------------------------------------- figures
