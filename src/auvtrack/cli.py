@@ -181,30 +181,30 @@ def run(
         bar.close()
 
     t0 = cfg.metrics.t0
-    summ = metric_summary(res, t0=t0)
-    if "iae0_x" not in summ and len(res.t) >= 2 and res.t[-1] > 0:
-        # t0 is not before the end: keep the metrics that do not depend on t0
-        summ.update({k: v for k, v in metric_summary(res, t0=0.0).items()
-                     if k.startswith(("iae0_", "saturated_")) or k in ("energy", "z_final")})
-    summ = {"scenario": sim.name, "controller": res.controller, **summ,
-            "message": res.message}
+    summ = {"scenario": sim.name, "controller": res.controller,
+            **metric_summary(res, t0=t0), "message": res.message}
     written = _write_metrics(out, summ)
-    written.append(res.save_npz(out / "timeseries.npz"))
-    written.append(res.save_mat(out / "timeseries.mat"))
     cpath = out / "config.toml"
     cpath.write_text(resolved_toml(cfg), encoding="utf-8")
     written.append(cpath)
 
+    # zlib releases the GIL: compress the time series while the figures are drawn
+    from concurrent.futures import ThreadPoolExecutor
+
     exit_code = 0
-    if figures:
-        os.environ.setdefault("MPLBACKEND", "Agg")
-        try:
-            from .plots import run_figures
-        except ImportError as exc:
-            stderr.print(f"auvtrack: figures skipped: auvtrack.plots is not available ({exc})")
-            exit_code = 1
-        else:
-            written += list(run_figures(res, out))
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        saves = [pool.submit(res.save_npz, out / "timeseries.npz"),
+                 pool.submit(res.save_mat, out / "timeseries.mat")]
+        if figures:
+            try:
+                from .plots import run_figures
+            except ImportError as exc:
+                stderr.print(f"auvtrack: figures skipped: auvtrack.plots is not available "
+                             f"({exc})")
+                exit_code = 1
+            else:
+                written += list(run_figures(res, out))
+        written += [f.result() for f in saves]
 
     table = Table(title="IAE, eq. (48)", title_justify="left")
     table.add_column("channel")
