@@ -122,18 +122,17 @@ def test_divergence_and_missing_controller_are_recorded(tmp_path, monkeypatch):
     runs = (exp.RunSpec("proposed", "proposed", label="Proposed"),
             exp.RunSpec("b-orl", "no-such-controller", label="B-ORL"),
             exp.RunSpec("proposed+noise", "proposed", True, label="Proposed", group="noise"))
-    real = exp.paper
+    import auvtrack.experiments.runs as runs_module
+
+    real = runs_module.paper
 
     def fragile(controller, **kw):
         if kw.get("sensor_noise"):
             kw["divergence_bound"] = 0.5  # the initial 5 m error trips it at once
         return real(controller, **kw)
 
-    monkeypatch.setattr(exp, "RUNS", runs)
-    monkeypatch.setattr(exp, "paper", fragile)
-    import auvtrack.experiments.report as rep
-    monkeypatch.setattr(rep, "RUNS", runs)
-    tab = reproduce(tmp_path, duration=11.5, progress=False)
+    monkeypatch.setattr(runs_module, "paper", fragile)
+    tab = reproduce(tmp_path, duration=11.5, progress=False, runs=runs)
     recs = tab["runs"]
     assert recs["proposed"]["status"] == "ok"
     assert recs["b-orl"]["status"] == "unavailable"

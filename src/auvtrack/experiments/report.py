@@ -18,8 +18,9 @@ import numpy as np
 from ..controllers import CONTROLLERS
 from ..scenarios import paper_noise
 from ..vehicles import paper_auv
-from .paper import (ABLATION_COLUMNS, EXTRA_COLUMNS, IAE_T0, REDUCTION_COLUMNS, RUNS,
-                    SENSITIVITY_COLUMNS, TABLE1_COLUMNS, fmt)
+from .runs import IAE_T0, RUNS
+from .tables import (ABLATION_COLUMNS, EXTRA_COLUMNS, REDUCTION_COLUMNS, SENSITIVITY_COLUMNS,
+                     TABLE1_COLUMNS, fmt)
 
 DAMPING_BASIS = ("1", "|u|", "|v|", "|r|", "u²", "v²", "r²")
 DISTURBANCE_BASIS = ("1", "u", "v", "r", "u²", "v²", "r²", "u³", "v³", "r³", "sin u", "sin v",
@@ -118,7 +119,8 @@ def _table_block(rows: list[dict], columns) -> tuple:
                                                 for r in rows])
 
 
-def build_blocks(*, tables, records, findings, figures, timing, duration, seed) -> list[tuple]:
+def build_blocks(*, tables, records, findings, figures, timing, duration, seed,
+                 runs=RUNS) -> list[tuple]:
     """The report as blocks: ("h1"|"h2"|"h3"|"p", text), ("ul", items),
     ("table", header, rows), ("img", path, caption)."""
     import auvtrack
@@ -197,7 +199,7 @@ def build_blocks(*, tables, records, findings, figures, timing, duration, seed) 
                    "All share the vehicle, reference, initial state, saturation limits and "
                    "time step."))
     seen = set()
-    for spec in RUNS:
+    for spec in runs:
         rec = records.get(spec.name)
         variant = spec.group in ("matched", "ablation")
         if spec.group == "sensitivity":
@@ -327,14 +329,14 @@ def _html(blocks, title) -> str:
 
 
 def write_report(out: Path, *, tables, markdown_tables, records, findings, figures, timing,
-                 duration, seed, start) -> list[Path]:
+                 duration, seed, start, runs=RUNS) -> list[Path]:
     """Write ``report.md`` and ``report.html`` into ``out``; return their paths."""
     import time
 
     timing = dict(timing)
     timing["total_s"] = time.perf_counter() - start
     blocks = build_blocks(tables=tables, records=records, findings=findings, figures=figures,
-                          timing=timing, duration=duration, seed=seed)
+                          timing=timing, duration=duration, seed=seed, runs=runs)
     md_path, html_path = out / "report.md", out / "report.html"
     md_path.write_text(_md(blocks))
     html_path.write_text(_html(blocks, "auvtrack: reproduction of Li, Wang and Ma (2023)"))

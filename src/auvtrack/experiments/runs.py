@@ -1,0 +1,170 @@
+"""The runs of the paper's experiment: the paper's numbers, the run list, one run."""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .. import metrics
+from ..controllers import CONTROLLERS
+from ..scenarios import paper
+from ..sim import simulate
+from ..vehicles import paper_auv
+
+CHANNELS = ("x", "y", "psi")
+IAE_T0 = 10.0
+PAPER_CONTROLLERS = ("proposed", "l-orl", "b-orl")
+
+# Table 1 and Table 2 of the paper: IAE from t0 over x [m s], y [m s], psi [rad s].
+PAPER_TABLE1 = {"proposed": (1.547, 1.169, 0.2477), "l-orl": (2.237, 1.795, 0.8466),
+                "b-orl": (5.498, 2.098, 0.2907)}
+PAPER_TABLE2 = {"proposed": (1.724, 1.382, 0.3429), "l-orl": (2.389, 1.991, 0.8964),
+                "b-orl": (5.908, 2.411, 0.3757)}
+# The "IAE reductions" claimed in the text of Section 4 [%], by (channel, other controller).
+PAPER_REDUCTIONS = {("x", "l-orl"): 44.6, ("x", "b-orl"): 255.4, ("y", "l-orl"): 53.6,
+                    ("y", "b-orl"): 79.5, ("psi", "l-orl"): 241.8, ("psi", "b-orl"): 17.4}
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run of the experiment.
+
+    name : file stem and key ("proposed+noise"); controller : registered name;
+    noise : Remark 6 noise on; options : controller keyword options;
+    label : display name; group : "paper", "noise", "classical", "matched" or
+    "ablation"; note : what a variant changes and why (matched and ablation rows).
+    """
+
+    name: str
+    controller: str
+    noise: bool = False
+    options: dict = field(default_factory=dict)
+    label: str = ""
+    group: str = "paper"
+    note: str = ""
+
+
+def _matched_inertia() -> tuple:
+    return tuple(float(m) for m in paper_auv().mass)
+
+
+RUNS = (
+    RunSpec("proposed", "proposed", label="Proposed"),
+    RunSpec("l-orl", "l-orl", label="L-ORL"),
+    RunSpec("b-orl", "b-orl", label="B-ORL"),
+    RunSpec("proposed+noise", "proposed", True, label="Proposed", group="noise"),
+    RunSpec("l-orl+noise", "l-orl", True, label="L-ORL", group="noise"),
+    RunSpec("b-orl+noise", "b-orl", True, label="B-ORL", group="noise"),
+    RunSpec("pid", "pid", label="PID", group="classical"),
+    RunSpec("backstepping", "backstepping", label="Backstepping", group="classical"),
+    RunSpec("proposed-matched", "proposed", False, {"initial_inertia": _matched_inertia()},
+            label="Proposed, M̂(0) = M (information-matched)", group="matched",
+            note="The proposed controller with its inertia estimate started from the "
+                 "vehicle's nominal inertia, i.e. the model information L-ORL and B-ORL "
+                 "receive."),
+    RunSpec("proposed-compensated", "proposed", False,
+            {"feedforward": True, "eso_input": "applied"},
+            label="Proposed + compensation (ablation, not in the paper)", group="ablation",
+            note="Law (42) applies −K_s s − ½∇φᵀŴ_a only: the ESO estimate f̂ and the "
+                 "reference acceleration enter the critic's Bellman error but never the force. "
+                 "This variant adds the certainty-equivalent term −Λη̇_e − f̂ + η̈_d to δ_m and "
+                 "feeds the ESO the input the vehicle actually received, R M̂⁻¹ sat(δ_c) "
+                 "(with the printed ESO input, compensation winds up under saturation). Same "
+                 "M̂(0), no model information."),
+    RunSpec("l-orl-no-identifier", "l-orl", False, {"identifier": False},
+            label="L-ORL without identifier (ablation)", group="ablation",
+            note="L-ORL with its RBF identifier switched off: nominal inertia and "
+                 "feedback-linearisation only."),
+    RunSpec("b-orl-no-identifier", "b-orl", False, {"identifier": False},
+            label="B-ORL without identifier (ablation)", group="ablation",
+            note="B-ORL with its RBF identifier switched off."),
+)
+# One change at a time to a choice the paper leaves open (DESIGN.md section 3), for the
+# proposed controller: (option, value, why this alternative)
+SENSITIVITY = (
+    ("exploration", False, "no exploration signal n(t)"),
+    ("aux_below_threshold", "hold", "eq. (41) as printed below kappa: chi stays 0"),
+    ("aux_update", "euler", "explicit Euler for eq. (41)"),
+    ("velocity_source", "observer", "s from the ESO velocity x2_hat (output feedback)"),
+    ("eso_input", "applied", "ESO fed R M_hat^-1 sat(delta_c)"),
+    ("initial_inertia", (5.0, 5.0, 0.5), "M_hat(0) halved"),
+    ("initial_inertia", (20.0, 20.0, 2.0), "M_hat(0) doubled"),
+    ("rbf_width", 1.0, "narrower basis"),
+    ("rbf_width", 4.0, "wider basis"),
+    ("aux_threshold", 0.1, "kappa ten times larger"),
+    ("sample_time", 0.01, "controller sampled every 10 ms (plant still at 1 ms)"),
+)
+RUNS = RUNS + tuple(
+    RunSpec(f"sensitivity-{i:02d}", "proposed", False, {opt: val},
+            label=f"{opt} = {val}", group="sensitivity", note=why)
+    for i, (opt, val, why) in enumerate(SENSITIVITY))
+
+ABLATION_ROWS = ("proposed", "proposed-matched", "proposed-compensated", "l-orl",
+                 "l-orl-no-identifier", "b-orl", "b-orl-no-identifier")
+
+
+
+# --------------------------------------------------------------------------- helpers
+def _clean(obj):
+    """JSON-friendly copy: numpy to Python, NaN/inf to None."""
+    if isinstance(obj, dict):
+        return {str(k): _clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _clean(obj.tolist())
+    if isinstance(obj, (np.floating, float)):
+        v = float(obj)
+        return v if math.isfinite(v) else None
+    if isinstance(obj, np.integer):
+        return int(obj)
+    return obj
+
+
+def _num(v) -> float:
+    return float("nan") if v is None else float(v)
+
+
+
+# --------------------------------------------------------------------------- runs
+def run_one(spec: RunSpec, *, duration: float, seed: int, t0: float) -> tuple[dict, object]:
+    """Simulate one spec; returns (record, Result or None). Never raises for a bad run."""
+    rec = {"name": spec.name, "label": spec.label, "controller": spec.controller,
+           "noise": spec.noise, "options": spec.options, "group": spec.group, "seed": seed,
+           "duration": duration, "t0": t0}
+    if spec.controller not in CONTROLLERS:
+        rec.update(status="unavailable", message=f"controller {spec.controller!r} is not "
+                   f"registered (have {sorted(CONTROLLERS)})", t_stop=0.0, wall_time_s=0.0,
+                   iae=[None] * 3, metrics={}, settings={})
+        return rec, None
+    start = time.perf_counter()
+    try:
+        sc = paper(spec.controller, sensor_noise=spec.noise, seed=seed, duration=duration,
+                   controller_options=dict(spec.options) or None)
+        res = simulate(sc)
+    except Exception as exc:  # a broken controller must not stop the reproduction
+        rec.update(status="error", message=f"{type(exc).__name__}: {exc}", t_stop=0.0,
+                   wall_time_s=time.perf_counter() - start, iae=[None] * 3, metrics={},
+                   settings={})
+        return rec, None
+    wall = time.perf_counter() - start
+    summ = metrics.summary(res, t0)
+    ok = res.ok
+    iae = [summ.get(f"iae_{c}") for c in CHANNELS] if ok else [None] * 3
+    rec.update(status=res.status, message=res.message, t_stop=float(res.t_stop),
+               wall_time_s=wall, iae=iae, metrics=summ, settings=res.settings)
+    return rec, res
+
+
+def _write_record(out: Path, rec: dict) -> Path:
+    path = out / "runs" / f"{rec['name']}.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(_clean(rec), indent=2))
+    return path
+
+
