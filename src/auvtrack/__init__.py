@@ -6,9 +6,9 @@ from ._validation import ConfigError
 from .actuators import Saturation
 from .scenarios import Scenario
 from .sensors import SensorNoise
-from .sim import Result, simulate
+from .sim import Plant, Result, simulate
 
 __version__ = "0.1.0"
 
-__all__ = ["ConfigError", "Result", "Saturation", "Scenario", "SensorNoise", "controllers",
-           "metrics", "observers", "references", "scenarios", "simulate", "vehicles"]
+__all__ = ["ConfigError", "Plant", "Result", "Saturation", "Scenario", "SensorNoise",
+           "controllers", "metrics", "observers", "references", "scenarios", "simulate", "vehicles"]

@@ -1,0 +1,291 @@
+"""A Gymnasium environment: track a reference with the paper's AUV under saturation (eq. 2)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+try:
+    import gymnasium as gym
+    from gymnasium import spaces
+except ImportError as exc:  # pragma: no cover - exercised only without the extra
+    raise ImportError("auvtrack.envs.TrackingEnv needs Gymnasium, an optional dependency: "
+                      "pip install 'auvtrack[gym]'") from exc
+
+from .._validation import ConfigError, scalar, vector
+from ..references import Reference, SineReference
+from ..sensors import SensorNoise
+from ..sim.plant import PAPER_INITIAL_POSITION, Plant
+from ..vehicles import Vehicle, paper_auv
+
+OBS_NAMES = ("ex_b", "ey_b", "epsi", "eu", "ev", "er", "u", "v", "r", "u_d", "v_d", "r_d")
+"""Names of the 12 observation entries, in order (see :class:`TrackingEnv`)."""
+
+
+def _wrap(a: float) -> float:
+    """Angle [rad] wrapped to [-pi, pi)."""
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+class TrackingEnv(gym.Env):
+    """Trajectory tracking with the AUV of Li, Wang and Ma (2023), eq. (1) and (2).
+
+    Description
+    -----------
+    The agent is the controller: every ``control_period`` it chooses the
+    surge force, sway force and yaw moment of the 3-DOF vehicle of eq. (1)
+    (the paper's AUV by default, disturbance d(nu) included), which must follow
+    a reference eta_d(t) (the paper's ``[t, 4 sin(t/7), atan(4/7 cos(t/7))]`` by
+    default; any :class:`auvtrack.references.Reference`). The command is held
+    and the plant integrated with RK4 at ``time_step`` underneath
+    (:class:`auvtrack.Plant`), with the saturation of eq. (2) in between.
+
+    Observation / State
+    -------------------
+    ``Box(-inf, inf, (12,), float32)``, from the measured eta, nu (plus
+    ``sensor_noise`` if set) and the reference at the current time, all in the
+    body frame of the vehicle, R = R(psi) of eq. (1):
+
+    ====  =========  ====================================================  ========
+    idx   name       meaning                                               unit
+    ====  =========  ====================================================  ========
+    0-1   ex_b, ey_b position error R^T ([x, y] - [x_d, y_d])              m
+    2     epsi       heading error psi - psi_d, wrapped to [-pi, pi)       rad
+    3-5   eu, ev, er error derivative in the body frame,                    m/s, rad/s
+                     R^T (eta_dot - eta_d_dot) = nu - nu_d
+    6-8   u, v, r    body velocity nu                                      m/s, rad/s
+    9-11  u_d, ...   reference velocity feed-forward nu_d = R^T eta_d_dot  m/s, rad/s
+    ====  =========  ====================================================  ========
+
+    The position error is rotated into the body frame (its norm is the
+    inertial one) because the action acts there: a PD policy needs nothing
+    else. The full state is in ``info`` and in :attr:`plant`.
+
+    Action (inputs)
+    ---------------
+    ``Box(-1, 1, (3,), float32)``: normalised force a. The commanded input is
+    ``tau_cmd = a * tau_max`` [N, N, N m] (surge, sway, yaw); eq. (2) clips the
+    applied ``tau`` to ``tau_max`` (default the vehicle's [80, 80, 5]), so an
+    action outside [-1, 1] saturates exactly as a real thruster would.
+
+    Reward
+    ------
+    After each step, from the true (noise-free) state at the new time::
+
+        r = -( position_weight * (ex_b^2 + ey_b^2) + heading_weight * epsi^2
+               + velocity_weight * (eu^2 + ev^2 + er^2)
+               + control_weight * ||tau / tau_max||^2 )
+
+    with the applied (saturated) tau. Defaults 1.0 [1/m^2], 1.0 [1/rad^2],
+    0.1 [s^2/m^2], 0.01. On termination ``termination_penalty`` is subtracted
+    once; by default it is ``position_weight * max_position_error^2`` times the
+    steps left, the least the agent would pay by staying at the bound, so
+    leaving early never pays.
+
+    Starting state
+    --------------
+    eta(0) = ``initial_position`` (default the paper's [-2 m, 5 m, -pi/8]),
+    nu(0) = ``initial_velocity`` (default 0), t = 0. With
+    ``randomize_start=True`` a uniform offset in ``[-start_offset, start_offset]``
+    (default [2 m, 2 m, pi/8]) drawn from the env's seeded ``np_random`` is
+    added to eta(0). ``reset(options={"initial_position": ..., "initial_velocity":
+    ...})`` overrides them for one episode.
+
+    Episode end
+    -----------
+    Terminated when the position error ||[x - x_d, y - y_d]|| exceeds
+    ``max_position_error`` (default 15 m; the paper's start is 5.4 m away) or
+    the state stops being finite. Truncated when t reaches ``duration``
+    (default 90 s, i.e. 1800 steps of 0.05 s).
+
+    Arguments
+    ---------
+    reference : Reference, optional
+        Desired trajectory; default :class:`auvtrack.references.SineReference` (the paper's).
+    vehicle : Vehicle, optional
+        Default :func:`auvtrack.vehicles.paper_auv`.
+    duration : float
+        Episode length [s]; default 90.
+    control_period : float
+        Time between actions [s]; a multiple of ``time_step``; default 0.05.
+    time_step : float
+        RK4 step of the plant [s]; default 0.001.
+    initial_position, initial_velocity : (3,)
+        Start state; defaults the paper's.
+    randomize_start : bool
+        Add a random offset to ``initial_position`` at every reset; default False.
+    start_offset : (3,)
+        Half-widths of that offset [m, m, rad]; default (2, 2, pi/8).
+    tau_max : (3,), optional
+        Limits of eq. (2) and the action scale [N, N, N m]; default the vehicle's.
+    sensor_noise : SensorNoise or bool, optional
+        Noise on the observation (True: Remark 6, 50 < t < 55 s); default None.
+    max_position_error : float
+        Termination bound [m]; default 15.
+    position_weight, heading_weight, velocity_weight, control_weight : float
+        Reward weights, non-negative; defaults 1.0, 1.0, 0.1, 0.01.
+    termination_penalty : float, optional
+        Subtracted once on termination; default None (see Reward).
+    render_mode : {None, "rgb_array"}
+        "rgb_array" renders the reference and the path so far, (240, 320, 3) uint8.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
+
+    def __init__(self, *, reference: Reference | None = None, vehicle: Vehicle | None = None,
+                 duration: float = 90.0, control_period: float = 0.05, time_step: float = 0.001,
+                 initial_position=PAPER_INITIAL_POSITION, initial_velocity=(0.0, 0.0, 0.0),
+                 randomize_start: bool = False, start_offset=(2.0, 2.0, math.pi / 8),
+                 tau_max=None, sensor_noise: SensorNoise | bool | None = None,
+                 max_position_error: float = 15.0, position_weight: float = 1.0,
+                 heading_weight: float = 1.0, velocity_weight: float = 0.1,
+                 control_weight: float = 0.01, termination_penalty: float | None = None,
+                 render_mode: str | None = None):
+        reference = SineReference() if reference is None else reference
+        if not isinstance(reference, Reference):
+            raise ConfigError(f"reference: expected a Reference, got {type(reference).__name__}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ConfigError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
+        if not isinstance(randomize_start, bool):
+            raise ConfigError(f"randomize_start: expected true or false, got {randomize_start!r}")
+        if sensor_noise is True:
+            sensor_noise = SensorNoise()
+        elif sensor_noise is False:
+            sensor_noise = None
+        self.plant = Plant(vehicle if vehicle is not None else paper_auv(), time_step=time_step,
+                           initial_position=initial_position, initial_velocity=initial_velocity,
+                           tau_max=tau_max, sensor_noise=sensor_noise)
+        self.reference = reference
+        self.control_period = scalar("control_period", control_period, positive=True)
+        self._substeps = self.plant.substeps(self.control_period)
+        self.duration = scalar("duration", duration, positive=True)
+        self.n_steps = int(round(self.duration / self.control_period))
+        if self.n_steps < 1:
+            raise ConfigError(f"duration: must be at least one control_period "
+                              f"({self.control_period:g} s), got {self.duration:g}")
+        self.randomize_start = randomize_start
+        self.start_offset = vector("start_offset", start_offset, 3, nonnegative=True)
+        self.max_position_error = scalar("max_position_error", max_position_error, positive=True)
+        self.position_weight = scalar("position_weight", position_weight, nonnegative=True)
+        self.heading_weight = scalar("heading_weight", heading_weight, nonnegative=True)
+        self.velocity_weight = scalar("velocity_weight", velocity_weight, nonnegative=True)
+        self.control_weight = scalar("control_weight", control_weight, nonnegative=True)
+        self.termination_penalty = (None if termination_penalty is None else
+                                    scalar("termination_penalty", termination_penalty,
+                                           nonnegative=True))
+        self.render_mode = render_mode
+        self.metadata = {**self.metadata, "render_fps": 1.0 / self.control_period}
+        self.tau_max = self.plant.tau_max
+
+        t_grid = np.arange(self.n_steps + 1) * (self._substeps * self.plant.time_step)
+        self._ref = reference.evaluate(t_grid).stacked()     # (n + 1, 9)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(3,), dtype=np.float32)
+        self.observation_space = spaces.Box(-np.inf, np.inf, shape=(12,), dtype=np.float32)
+        self._k = 0
+        self._path: list[tuple[float, float]] = []
+        self._fig = None
+
+    # --- helpers ---------------------------------------------------------
+    def _features(self, eta, nu):
+        """Body-frame errors of the docstring's table: (e_b (3,), e_dot_b (3,), nu_d (3,))."""
+        ref = self._ref[self._k]
+        c, s = math.cos(eta[2]), math.sin(eta[2])
+        ex, ey = eta[0] - ref[0], eta[1] - ref[1]
+        e_b = np.array([c * ex + s * ey, -s * ex + c * ey, _wrap(eta[2] - ref[2])])
+        nu_d = np.array([c * ref[3] + s * ref[4], -s * ref[3] + c * ref[4], ref[5]])
+        return e_b, nu - nu_d, nu_d
+
+    def _observation(self) -> np.ndarray:
+        eta_m, nu_m = self.plant.measure()
+        e_b, e_dot, nu_d = self._features(eta_m, nu_m)
+        obs = np.concatenate([e_b, e_dot, nu_m, nu_d]).astype(np.float32)
+        return np.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0)
+
+    def _info(self) -> dict:
+        eta = self.plant.eta
+        ref = self._ref[self._k]
+        return {"t": self.plant.t, "eta": eta, "nu": self.plant.nu, "eta_d": ref[0:3].copy(),
+                "tau": self.plant.tau,
+                "position_error": float(math.hypot(eta[0] - ref[0], eta[1] - ref[1])),
+                "heading_error": float(_wrap(eta[2] - ref[2]))}
+
+    # --- Gymnasium API ---------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        options = dict(options or {})
+        unknown = set(options) - {"initial_position", "initial_velocity"}
+        if unknown:
+            raise ConfigError(f"options: unknown keys {sorted(unknown)}; expected "
+                              f"'initial_position', 'initial_velocity'")
+        eta0 = (vector("options.initial_position", options["initial_position"], 3)
+                if "initial_position" in options else self.plant.initial_position.copy())
+        nu0 = (vector("options.initial_velocity", options["initial_velocity"], 3)
+               if "initial_velocity" in options else self.plant.initial_velocity)
+        if self.randomize_start:
+            eta0 = eta0 + self.np_random.uniform(-self.start_offset, self.start_offset)
+        noise_seed = int(self.np_random.integers(0, 2**63 - 1))
+        self.plant.reset(eta0, nu0, seed=noise_seed)
+        self._k = 0
+        self._path = [(float(eta0[0]), float(eta0[1]))]
+        return self._observation(), self._info()
+
+    def step(self, action):
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != (3,):
+            raise ValueError(f"action: expected shape (3,), got {a.shape}")
+        self.plant.step(a * self.tau_max, self.control_period)
+        self._k += 1
+        eta, nu = self.plant.eta, self.plant.nu
+        self._path.append((float(eta[0]), float(eta[1])))
+        finite = bool(np.all(np.isfinite(eta)) and np.all(np.isfinite(nu)))
+        e_b, e_dot, _ = self._features(eta, nu)
+        u = self.plant.tau / self.tau_max
+        cost = (self.position_weight * (e_b[0] ** 2 + e_b[1] ** 2)
+                + self.heading_weight * e_b[2] ** 2
+                + self.velocity_weight * float(e_dot @ e_dot)
+                + self.control_weight * float(u @ u))
+        position_error = math.hypot(e_b[0], e_b[1])
+        terminated = not finite or not position_error <= self.max_position_error
+        if terminated:
+            penalty = self.termination_penalty
+            if penalty is None:
+                penalty = (self.position_weight * self.max_position_error ** 2
+                           * (self.n_steps - self._k))
+            reward = -penalty - (cost if finite else 0.0)
+        else:
+            reward = -cost
+        truncated = (not terminated) and self._k >= self.n_steps
+        return self._observation(), float(reward), terminated, truncated, self._info()
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+
+        if self._fig is None:
+            self._fig = Figure(figsize=(4, 3), dpi=80)
+            FigureCanvasAgg(self._fig)
+        fig = self._fig
+        fig.clear()
+        ax = fig.add_subplot(1, 1, 1)
+        ax.plot(self._ref[:, 0], self._ref[:, 1], "k--", lw=1, label="reference")
+        path = np.array(self._path) if self._path else np.zeros((0, 2))
+        ax.plot(path[:, 0], path[:, 1], "C0", lw=1.5, label="AUV")
+        if len(path):
+            eta = self.plant.eta
+            ax.plot(*path[-1], "C0o", ms=4)
+            ax.plot(self._ref[self._k, 0], self._ref[self._k, 1], "kx", ms=5)
+            ax.arrow(eta[0], eta[1], math.cos(eta[2]), math.sin(eta[2]), color="C3",
+                     width=0.05, head_width=0.4)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.set_title(f"t = {self.plant.t:.2f} s", fontsize=9)
+        ax.legend(loc="upper right", fontsize=7)
+        fig.tight_layout()
+        fig.canvas.draw()
+        return np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+
+    def close(self):
+        self._fig = None

@@ -1,0 +1,201 @@
+"""The vehicle as a steppable object, for a loop the user writes (ROS node, HIL, RL agent).
+
+:func:`~auvtrack.simulate` runs the whole closed loop compiled. :class:`Plant`
+hands the same plant arithmetic to the caller one control period at a time:
+eq. (2) saturation, then fixed-step RK4 of eq. (1) with the command held.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .._validation import ConfigError, scalar, vector
+from ..actuators import saturate
+from ..sensors import SensorNoise
+from ..vehicles import Vehicle, paper_auv
+from .integrators import rk4_step
+
+PAPER_INITIAL_POSITION = (-2.0, 5.0, -math.pi / 8)   # eta0 of Section 4 [m, m, rad]
+
+
+@njit(cache=True)
+def _advance(vp, eta, nu, tau, h, n_steps):
+    """``n_steps`` RK4 steps of ``h`` of eq. (1) with ``tau`` held; updates eta, nu in place."""
+    for _ in range(n_steps):
+        rk4_step(vp, eta, nu, tau, h)
+
+
+def _vector3(name: str, value) -> np.ndarray:
+    """A finite float64 array of shape exactly (3,) (no scalar broadcast)."""
+    if np.ndim(value) == 0:
+        raise ConfigError(f"{name}: expected 3 values, got the scalar {value!r}")
+    return vector(name, value, 3)
+
+
+class Plant:
+    """The vehicle of eq. (1) with the actuator limits of eq. (2), stepped by the caller.
+
+    Each :meth:`step` saturates the command with eq. (2), holds it (zero-order
+    hold) and integrates eq. (1) with the compiled classical RK4 at
+    ``time_step``, as many substeps as the period needs. A loop that calls a
+    controller with :meth:`measure` at t_k and then ``step(tau_cmd, dt)``
+    reproduces :func:`auvtrack.simulate` (see ``tests/test_sim_plant.py``).
+
+    Parameters
+    ----------
+    vehicle : Vehicle, optional
+        Plant model; default :func:`auvtrack.vehicles.paper_auv`.
+    time_step : float
+        RK4 step [s], positive. Default 1 ms.
+    initial_position : (3,)
+        eta(0) = [x, y, psi] [m, m, rad]; default the paper's [-2, 5, -pi/8].
+    initial_velocity : (3,)
+        nu(0) = [u, v, r] [m/s, m/s, rad/s]; default 0.
+    tau_max : (3,), optional
+        Limits of eq. (2) [N, N, N m], positive; default ``vehicle.tau_max``.
+    sensor_noise : SensorNoise, optional
+        Noise that :meth:`measure` adds (Remark 6); None measures exactly.
+    seed : int or numpy.random.Generator
+        Seed of the measurement noise. :meth:`reset` restarts the noise from an
+        integer seed (unless given another one), so a repeated run is
+        bit-identical; a Generator is used as is and keeps its state.
+
+    Attributes
+    ----------
+    t : float
+        Time [s], ``k * time_step`` after k substeps.
+    eta, nu : ndarray (3,)
+        Copies of the true state.
+    tau : ndarray (3,)
+        The last applied (saturated) input [N, N, N m]; zero before the first step.
+    tau_cmd : ndarray (3,)
+        The last command, before saturation.
+    """
+
+    def __init__(self, vehicle: Vehicle | None = None, *, time_step: float = 0.001,
+                 initial_position=PAPER_INITIAL_POSITION, initial_velocity=(0.0, 0.0, 0.0),
+                 tau_max=None, sensor_noise: SensorNoise | None = None, seed=0):
+        if vehicle is None:
+            vehicle = paper_auv()
+        if not isinstance(vehicle, Vehicle):
+            raise ConfigError(f"vehicle: expected a Vehicle, got {type(vehicle).__name__}")
+        if sensor_noise is not None and not isinstance(sensor_noise, SensorNoise):
+            raise ConfigError(f"sensor_noise: expected a SensorNoise or None, got "
+                              f"{type(sensor_noise).__name__}")
+        self.vehicle = vehicle
+        self.time_step = scalar("time_step", time_step, positive=True)
+        self.initial_position = _vector3("initial_position", initial_position)
+        self.initial_velocity = _vector3("initial_velocity", initial_velocity)
+        limits = vehicle.tau_max if tau_max is None else tau_max
+        self.tau_max = vector("tau_max", limits, 3, positive=True)
+        self.sensor_noise = sensor_noise
+        self.seed = self._check_seed(seed)
+        self._vp = vehicle.params
+        self.reset()
+
+    @staticmethod
+    def _check_seed(seed):
+        if isinstance(seed, np.random.Generator):
+            return seed
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise ConfigError(f"seed: expected a non-negative integer or a numpy Generator, "
+                              f"got {seed!r}")
+        return int(seed)
+
+    # --- state ---------------------------------------------------------
+    def reset(self, eta=None, nu=None, *, seed=None) -> tuple[np.ndarray, np.ndarray]:
+        """Back to t = 0 at ``eta``, ``nu`` (default: the initial state); returns copies of both.
+
+        ``seed`` (int or Generator) replaces the noise seed; by default the noise
+        restarts from the constructor's seed.
+        """
+        eta = self.initial_position if eta is None else _vector3("eta", eta)
+        nu = self.initial_velocity if nu is None else _vector3("nu", nu)
+        if seed is not None:
+            self.seed = self._check_seed(seed)
+        self._rng = (self.seed if isinstance(self.seed, np.random.Generator)
+                     else np.random.default_rng(self.seed))
+        self._eta = np.array(eta, dtype=np.float64)
+        self._nu = np.array(nu, dtype=np.float64)
+        self._tau = np.zeros(3)
+        self._tau_cmd = np.zeros(3)
+        self._k = 0
+        self._noise_k = -1
+        self._noise = np.zeros(6)
+        return self.eta, self.nu
+
+    @property
+    def t(self) -> float:
+        """Time [s]."""
+        return self._k * self.time_step
+
+    @property
+    def eta(self) -> np.ndarray:
+        """True pose [x, y, psi] [m, m, rad] (a copy)."""
+        return self._eta.copy()
+
+    @property
+    def nu(self) -> np.ndarray:
+        """True body velocity [u, v, r] [m/s, m/s, rad/s] (a copy)."""
+        return self._nu.copy()
+
+    @property
+    def tau(self) -> np.ndarray:
+        """Last applied, saturated input [N, N, N m] (a copy)."""
+        return self._tau.copy()
+
+    @property
+    def tau_cmd(self) -> np.ndarray:
+        """Last command before saturation [N, N, N m] (a copy)."""
+        return self._tau_cmd.copy()
+
+    # --- stepping --------------------------------------------------------
+    def substeps(self, dt: float | None) -> int:
+        """Number of RK4 steps in a period ``dt`` [s]; ConfigError unless a positive multiple."""
+        if dt is None:
+            return 1
+        dt = scalar("dt", dt, positive=True)
+        ratio = dt / self.time_step
+        n = int(round(ratio))
+        if n < 1 or abs(ratio - n) > 1e-9 * max(ratio, 1.0):
+            raise ConfigError(f"dt: must be a positive multiple of time_step "
+                              f"({self.time_step:g} s), got {dt:g}")
+        return n
+
+    def step(self, tau_cmd, dt: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Apply ``tau_cmd`` for ``dt`` seconds and return the new (eta, nu), copies.
+
+        Parameters
+        ----------
+        tau_cmd : array_like, shape (3,)
+            Commanded force and moment [N, N, N m]; eq. (2) clips it to ``tau_max``.
+        dt : float, optional
+            Hold time [s], a positive multiple of ``time_step``; default one ``time_step``.
+        """
+        n = self.substeps(dt)
+        cmd = _vector3("tau_cmd", tau_cmd)
+        self._tau_cmd[:] = cmd
+        saturate(self._tau_cmd, self.tau_max, self._tau)   # eq. (2)
+        _advance(self._vp, self._eta, self._nu, self._tau, self.time_step, n)
+        self._k += n
+        return self.eta, self.nu
+
+    def measure(self) -> tuple[np.ndarray, np.ndarray]:
+        """Measured (eta, nu) at the current time: the true state plus the sensor noise.
+
+        The noise of one instant is drawn once (:meth:`SensorNoise.sample` at ``t``),
+        so calling this twice without stepping returns the same measurement.
+        """
+        if self.sensor_noise is None:
+            return self.eta, self.nu
+        if self._noise_k != self._k:
+            self._noise = self.sensor_noise.sample(np.array([self.t]), self._rng)[0]
+            self._noise_k = self._k
+        return self._eta + self._noise[:3], self._nu + self._noise[3:]
+
+    def __repr__(self) -> str:
+        return (f"Plant({self.vehicle.name!r}, t={self.t:.3f}, eta={self._eta.tolist()}, "
+                f"nu={self._nu.tolist()})")

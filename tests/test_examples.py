@@ -1,0 +1,39 @@
+"""The example scripts run and print what they promise."""
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def _run(script, *args):
+    return subprocess.run([sys.executable, str(EXAMPLES / script), *args], capture_output=True,
+                          text=True, timeout=300)
+
+
+def test_own_loop_prints_iae():
+    out = _run("own_loop.py", "--duration", "12")
+    assert out.returncode == 0, out.stderr
+    m = re.search(r"IAE from t0 = 10 s: x ([\d.]+) m s, y ([\d.]+) m s, psi ([\d.]+) rad s",
+                  out.stdout)
+    assert m, out.stdout
+    iae = [float(v) for v in m.groups()]
+    # 2 s of settled tracking with K_s = 8: a few centimetres times seconds per channel
+    assert all(0.0 < v < 0.1 for v in iae), iae
+    assert "K_s = 8" in out.stdout
+
+
+def test_own_loop_rejects_a_bad_argument():
+    out = _run("own_loop.py", "--duration", "soon")
+    assert out.returncode == 2 and "--duration" in out.stderr
+
+
+def test_gym_random_agent_runs():
+    pytest.importorskip("gymnasium")
+    out = _run("gym_random_agent.py")
+    assert out.returncode == 0, out.stderr
+    assert re.search(r"t = [\d.]+ s, position error [\d.]+ m, return -[\d.]+", out.stdout)
