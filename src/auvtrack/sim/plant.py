@@ -7,18 +7,17 @@ eq. (2) saturation, then fixed-step RK4 of eq. (1) with the command held.
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 from numba import njit
 
 from .._validation import ConfigError, scalar, vector
 from ..actuators import saturate
+from ..scenarios import PAPER_INITIAL_POSITION
 from ..sensors import SensorNoise
 from ..vehicles import Vehicle, paper_auv
 from .integrators import rk4_step
 
-PAPER_INITIAL_POSITION = (-2.0, 5.0, -math.pi / 8)   # eta0 of Section 4 [m, m, rad]
 
 
 @njit(cache=True)
