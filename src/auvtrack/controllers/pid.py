@@ -111,7 +111,8 @@ class PIDController(Controller):
         Default "back-calculation".
     tracking_time : float, optional
         T_t [s] of back-calculation. Default None: sqrt(T_i T_d) (Astrom and Hagglund's
-        rule of thumb), 2.45 s with the default gains.
+        rule of thumb): T_i = k_p/k_i = 3.6 s, T_d = k_d/k_p = 0.83 s, so 1.73 s with the
+        default gains.
     nominal_inertia : (3,)
         [kg, kg, kg m^2] scaling the gains to forces. Default the paper AUV's
         (25.8, 24.6612, 2.76) (DESIGN.md §4).
