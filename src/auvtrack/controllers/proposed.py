@@ -271,6 +271,9 @@ class ProposedController(Controller):
         Add n(t) of Section 4 to the surge and sway force for the whole run.
     velocity_source : {"measured", "observer"}
         Velocity in s: measured omega = R nu (default) or the ESO estimate x2_hat.
+    eso_init : {"measured", "zero"}
+        ESO initial state: "measured" (default) x1_hat = the first measured eta,
+        x2_hat = R(psi) nu measured; "zero" starts both at 0. x3_hat(0) = 0 either way.
     eso_input : {"intermediate", "applied"}
         The delta_m of eq. (10). "intermediate" (default): the law delta_m of eq. (29)
         of this sample, the only delta_m the paper's controller knows. "applied":
@@ -296,7 +299,7 @@ class ProposedController(Controller):
                  aux_below_threshold="start", aux_update="semi-implicit", n_neurons=12,
                  rbf_low=-6.0, rbf_high=6.0, rbf_width=2.0, initial_critic_weight=0.1,
                  initial_actor_weight=0.1, initial_inertia=(10.0, 10.0, 1.0), exploration=True,
-                 velocity_source="measured", eso_input="intermediate", feedforward=False, tau_max=(80.0, 80.0, 5.0),
+                 velocity_source="measured", eso_init="measured", eso_input="intermediate", feedforward=False, tau_max=(80.0, 80.0, 5.0),
                  sample_time=0.001):
         super().__init__(sample_time=sample_time)
         self.filter_gain = vector("filter_gain", filter_gain, 3, positive=True)
@@ -322,6 +325,7 @@ class ProposedController(Controller):
         if not isinstance(exploration, bool):
             raise ConfigError(f"exploration: expected true or false, got {exploration!r}")
         self.exploration = exploration
+        self.eso_init = choice("eso_init", eso_init, {"measured", "zero"})
         self.eso_input = choice("eso_input", eso_input, {"intermediate", "applied"})
         if not isinstance(feedforward, bool):
             raise ConfigError(f"feedforward: expected true or false, got {feedforward!r}")
@@ -363,13 +367,14 @@ class ProposedController(Controller):
                 "w_critic": slice(X_WC, X_WC + n), "w_actor": slice(X_WC + n, X_WC + 2 * n)}
 
     def initial_state(self, eta, nu) -> np.ndarray:
-        """ESO at the measured eta and R nu with f_hat = 0; M_hat(0), chi(0) = 0, W(0)."""
+        """ESO per ``eso_init`` with f_hat = 0; M_hat(0), chi(0) = 0, W(0)."""
         n = self.basis.size
         x = np.zeros(X_WC + 2 * n)
-        x[0:3] = eta
-        omega = np.empty(3)
-        body_to_inertial(float(eta[2]), np.asarray(nu, dtype=np.float64), omega)
-        x[3:6] = omega
+        if self.eso_init == "measured":
+            x[0:3] = eta
+            omega = np.empty(3)
+            body_to_inertial(float(eta[2]), np.asarray(nu, dtype=np.float64), omega)
+            x[3:6] = omega
         x[X_MHAT:X_MHAT + 3] = self.initial_inertia
         x[X_WC:X_WC + n] = self.initial_critic_weight
         x[X_WC + n:X_WC + 2 * n] = self.initial_actor_weight
@@ -389,7 +394,7 @@ class ProposedController(Controller):
             "initial_critic_weight": self.initial_critic_weight,
             "initial_actor_weight": self.initial_actor_weight,
             "initial_inertia": self.initial_inertia.tolist(), "exploration": self.exploration,
-            "velocity_source": self.velocity_source, "eso_input": self.eso_input,
+            "velocity_source": self.velocity_source, "eso_init": self.eso_init, "eso_input": self.eso_input,
             "feedforward": self.feedforward,
             "tau_max": self.tau_max.tolist(),
             "sample_time": self.sample_time,

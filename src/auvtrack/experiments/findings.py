@@ -164,3 +164,34 @@ def findings(tables: dict, records: dict) -> list[str]:
     return out
 
 
+
+
+def in_short(tables: dict) -> str:
+    """Three sentences for the top of the report: the proposed row, the ordering, the cause."""
+    t1 = {r["run"]: r for r in tables["table1"]}
+    parts = []
+    prop = t1.get("proposed")
+    if prop and all(math.isfinite(prop[f"ratio_{c}"]) for c in CHANNELS):
+        parts.append("Our proposed controller gives " + ", ".join(
+            f"{prop[f'ratio_{c}']:.2f}×" for c in CHANNELS)
+            + " the paper's Table 1 IAE (x, y, ψ).")
+    matches = 0
+    counted = 0
+    for i, c in enumerate(CHANNELS):
+        ours = {k: t1[k][f"iae_{c}"] for k in PAPER_CONTROLLERS
+                if k in t1 and math.isfinite(t1[k][f"iae_{c}"])}
+        if len(ours) == len(PAPER_CONTROLLERS):
+            counted += 1
+            theirs = {k: PAPER_TABLE1[k][i] for k in PAPER_CONTROLLERS}
+            matches += _order(ours) == _order(theirs)
+    if counted:
+        parts.append(f"The ordering of the three controllers matches the paper's on {matches} "
+                     f"of {counted} channels.")
+    ab = {r["run"]: r for r in tables.get("ablation", [])}
+    comp = ab.get("proposed-compensated")
+    if prop and comp and all(math.isfinite(comp[f"iae_{c}"]) for c in CHANNELS):
+        parts.append("Adding the compensation that law (42) lacks changes the proposed "
+                     "controller's IAE by " + ", ".join(
+                         f"{100 * (comp[f'iae_{c}'] / prop[f'iae_{c}'] - 1):+.0f} %"
+                         for c in CHANNELS) + " (see the ablations).")
+    return " ".join(parts)

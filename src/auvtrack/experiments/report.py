@@ -18,6 +18,7 @@ import numpy as np
 from ..controllers import CONTROLLERS
 from ..scenarios import paper_noise
 from ..vehicles import paper_auv
+from .findings import in_short
 from .runs import IAE_T0, RUNS
 from .tables import (ABLATION_COLUMNS, EXTRA_COLUMNS, REDUCTION_COLUMNS, SENSITIVITY_COLUMNS,
                      TABLE1_COLUMNS, fmt)
@@ -69,12 +70,22 @@ OPEN_POINTS = (
     ("eq. 41 when ‖χ‖ < κ", ("aux_below_threshold",),
      "as printed, χ would stay at 0 forever; 'start' uses χ̇ = −K_χ χ + 2Δδ so saturation "
      "can start it"),
-    ("integration of eq. 41", ("aux_update",), "stable at the 1 ms step with K_χ = 30"),
+    ("integration of eq. 41", ("aux_update",),
+     "the (2|sᵀΔδ| + 3ΔδᵀΔδ)/‖χ‖² term is stiff near ‖χ‖ = κ; explicit Euler overshoots there"),
     ("exploration signal n(t)", ("exploration",),
      "the printed signal has two components: added to surge and sway, yaw none, whole run"),
     ("velocity used in s", ("velocity_source",),
      "AUVs measure velocity (DVL); 'observer' gives output feedback"),
     ("Q of the cost", ("q_eigenvalue",), "Remark 7: Q = I, so λ(Q) = 1"),
+    ("ESO input δ_m (eq. 10)", ("eso_input",),
+     "'intermediate': the law δ_m of eq. 29, held over the sample — the only δ_m the "
+     "controller knows"),
+    ("compensation of f̂ and η̈_d in δ_m", ("feedforward",),
+     "not in the paper: law (42) is used as printed (the ablation switches it on)"),
+    ("ESO initial state", ("eso_init",),
+     "'measured': x̂₁ = first measured η, x̂₂ = R(ψ)ν measured; x̂₃ = 0"),
+    ("integration of the controller states", (),
+     "forward Euler at the controller period (ESO, weights, M̂; χ as above)"),
 )
 
 
@@ -135,6 +146,9 @@ def build_blocks(*, tables, records, findings, figures, timing, duration, seed,
                    f"{', '.join(sorted(CONTROLLERS))}."))
 
     B.append(("h2", "Where our results agree with the paper, and where they do not"))
+    short = in_short(tables)
+    if short:
+        B.append(("p", "In short: " + short))
     B.append(("ul", list(findings)))
 
     # ---- setup
@@ -178,7 +192,7 @@ def build_blocks(*, tables, records, findings, figures, timing, duration, seed,
     rows = []
     for point, keys, why in OPEN_POINTS:
         val = "; ".join(f"{k} = {_kv_rows({k: prop[k]})[0][1]}" for k in keys if k in prop)
-        rows.append([point, val or "—", why])
+        rows.append([point, val or "fixed (not an option)", why])
     sn = paper_noise()
     rows.append(["sensor noise magnitude (Remark 6)",
                  "eta_std = [" + ", ".join(fmt(v) for v in sn.eta_std) + f"], window "
@@ -188,8 +202,6 @@ def build_blocks(*, tables, records, findings, figures, timing, duration, seed,
     if base is not None:
         rows.append(["time step", f"{fmt(base['settings']['time_step'])} s (plant and "
                                   "controller)", "fine enough for the ESO and the weights"])
-    rows.append(["ESO input δ_m (eq. 10)", "intermediate law δ_m of eq. 29, previous sample",
-                 "the only δ_m the controller knows"])
     B.append(("table", ["open point", "value used", "why"], rows))
 
     # ---- controllers
@@ -296,11 +308,23 @@ body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;max-width:11
 margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
 h1{font-size:1.6em;border-bottom:2px solid #333}h2{margin-top:1.6em;border-bottom:1px solid #ccc}
 table{border-collapse:collapse;margin:.8em 0;font-size:.85em;display:block;overflow-x:auto}
-th,td{border:1px solid #ccc;padding:3px 7px;text-align:right;white-space:nowrap}
-th{background:#f0f0f0}td:first-child,th:first-child{text-align:left}
+th,td{border:1px solid #ccc;padding:3px 7px;text-align:left;vertical-align:top}
+td.n{text-align:right;white-space:nowrap}th{background:#f0f0f0}
 figure{margin:1.2em 0}figure img{max-width:100%;border:1px solid #ddd}
 figcaption{font-size:.9em;color:#555}li{margin:.3em 0}
 """
+
+
+def _td(cell) -> str:
+    """A table cell; numbers (and their placeholders) right-aligned, text left and wrapped."""
+    text = str(cell)
+    try:
+        float(text.replace("%", ""))
+        numeric = True
+    except ValueError:
+        numeric = text in ("—", "n/a", "")
+    return f"<td class=\"n\">{html.escape(text)}</td>" if numeric else \
+        f"<td>{html.escape(text)}</td>"
 
 
 def _html(blocks, title) -> str:
@@ -316,8 +340,7 @@ def _html(blocks, title) -> str:
             out.append("<ul>" + "".join(f"<li>{html.escape(x)}</li>" for x in b[1]) + "</ul>")
         elif kind == "table":
             head = "".join(f"<th>{html.escape(h)}</th>" for h in b[1])
-            rows = "".join("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in r)
-                           + "</tr>" for r in b[2])
+            rows = "".join("<tr>" + "".join(_td(c) for c in r) + "</tr>" for r in b[2])
             out.append(f"<table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>")
         elif kind == "img":
             data = base64.b64encode(Path(b[1]).read_bytes()).decode("ascii")

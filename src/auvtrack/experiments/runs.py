@@ -92,6 +92,7 @@ SENSITIVITY = (
     ("aux_update", "euler", "explicit Euler for eq. (41)"),
     ("velocity_source", "observer", "s from the ESO velocity x2_hat (output feedback)"),
     ("eso_input", "applied", "ESO fed R M_hat^-1 sat(delta_c)"),
+    ("eso_init", "zero", "ESO started at 0 instead of the first measurement"),
     ("initial_inertia", (5.0, 5.0, 0.5), "M_hat(0) halved"),
     ("initial_inertia", (20.0, 20.0, 2.0), "M_hat(0) doubled"),
     ("rbf_width", 1.0, "narrower basis"),
