@@ -122,3 +122,76 @@ def test_paper_run_90s(noise):
     assert np.abs(res.nu).max() < 10.0
     iae = auvtrack.metrics.iae(res, 10.0)
     assert np.all(iae < 0.2)       # observed [0.040 0.025 0.016] clean, [0.048 0.036 0.016] noisy
+
+
+def _rot(psi):
+    c, s = math.cos(psi), math.sin(psi)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+
+
+def _basis(z, centres, w):
+    return np.exp(-((z[:, None] - centres[None, :]) ** 2).sum(0) / w ** 2)
+
+
+def test_one_step_against_a_numpy_rederivation_with_analytic_alpha_dot():
+    """Random weights, identifier and nominal C, D on, yaw near the wrap: delta_m, tau, z2,
+    f_hat and every weight after one step against numpy; alpha' (analytic in the kernel)
+    against a central finite difference of alpha(z1, W_a1) along z1' and the actor law."""
+    from auvtrack.vehicles import paper_auv
+
+    veh = paper_auv()
+    m = veh.mass
+
+    def cd(nu):
+        u, v, r = nu
+        return (np.array([-m[1] * v * r, m[0] * u * r, (m[1] - m[0]) * u * v])
+                + veh.damping_matrix(nu) @ nu)
+
+    rng = np.random.default_rng(1)
+    eta = np.array([0.3, -0.2, 3.1])
+    nu = np.array([0.9, 0.1, -0.05])
+    ref = np.array([0.1, 0.05, -3.0, 1.0, 0.3, 0.02, 0.01, -0.04, 0.003])
+    dt = 1e-3
+    c = BORLController(nominal_coriolis_damping=True)
+    p = c.params_vector()
+    n, nf = c.basis.size, c.identifier_basis.size
+    x = rng.normal(size=c.initial_state(eta, nu).size) * 0.3
+    x0 = x.copy()
+    tau = np.empty(3)
+    diag = np.full(N_DIAG, np.nan)
+    type(c).kernel(p, x, 0.0, dt, eta, nu, ref, tau, diag)
+
+    def w_(off, rows):
+        return x0[off:off + 3 * rows].reshape(rows, 3)
+
+    wc1, wa1, wc2, wa2, wf = w_(0, n), w_(3 * n, n), w_(6 * n, n), w_(9 * n, n), w_(12 * n, nf)
+    ctr, wid = c.basis.centres, c.basis.width
+    rot = _rot(eta[2])
+    z1 = eta - ref[:3]
+    z1[2] = (z1[2] + np.pi) % (2 * np.pi) - np.pi
+    s1 = _basis(z1, ctr, wid)
+
+    def alpha(z, wa):
+        return ref[3:6] - c.virtual_gain * z - 0.5 * wa.T @ _basis(z, ctr, wid)
+
+    z2 = rot @ nu - alpha(z1, wa1)
+    s2 = _basis(np.concatenate([z1, z2]), ctr, wid)
+    sf = _basis(nu, c.identifier_basis.centres, c.identifier_basis.width)
+    f_known = rot @ np.array([-nu[2] * nu[1], nu[2] * nu[0], 0]) - rot @ (cd(nu) / m)
+    f_hat = wf.T @ sf + f_known
+    z1_dot = rot @ nu - ref[3:6]
+    wa1_dot = -np.outer(s1, s1) @ (c.actor_rate_1 * (wa1 - wc1) + c.critic_rate_1 * wc1)
+    h = 1e-6
+    alpha_dot = (alpha(z1 + h * z1_dot, wa1 + h * wa1_dot)
+                 - alpha(z1 - h * z1_dot, wa1 - h * wa1_dot)) / (2 * h) + ref[6:9]
+    dm = -z1 - c.feedback_gain * z2 - 0.5 * wa2.T @ s2 - f_hat + alpha_dot
+    np.testing.assert_allclose(diag[12:15], dm, atol=1e-8)
+    np.testing.assert_allclose(tau, m * (rot.T @ dm), rtol=1e-9, atol=1e-7)
+    np.testing.assert_allclose(diag[0:3], z2, atol=1e-12)
+    np.testing.assert_allclose(diag[3:6], f_hat, atol=1e-12)
+    after = [wc1 - dt * c.critic_rate_1 * np.outer(s1, s1) @ wc1, wa1 + dt * wa1_dot,
+             wc2 - dt * c.critic_rate_2 * np.outer(s2, s2) @ wc2,
+             wa2 - dt * np.outer(s2, s2) @ (c.actor_rate_2 * (wa2 - wc2) + c.critic_rate_2 * wc2),
+             wf + dt * c.identifier_gain * (np.outer(sf, z2) - c.identifier_leakage * wf)]
+    np.testing.assert_allclose(x, np.concatenate([a.ravel() for a in after]), atol=1e-12)
+    assert diag[15] == pytest.approx(np.sqrt((wa1 ** 2).sum() + (wa2 ** 2).sum()))

@@ -37,7 +37,7 @@ def test_hand_value_and_gains():
     ed = R @ nu - ref[3:6]
     u = -7.2 * M * e - 6.0 * M * ed + np.array([1.0, -2.0, 0.1])
     np.testing.assert_allclose(tau, R.T @ u, rtol=1e-12)
-    np.testing.assert_allclose(diag[DIAG_SLOTS["delta_m"]], u, rtol=1e-12)
+    assert np.isnan(diag[DIAG_SLOTS["delta_m"]]).all()   # no intermediate control
     np.testing.assert_allclose(diag[DIAG_SLOTS["s"]], ed + 1.2 * e, rtol=1e-12)
     # T_t = sqrt(T_i T_d) = sqrt((7.2 / 2) (6 / 7.2))
     assert c.tracking_time == pytest.approx(math.sqrt(3.6 * 6.0 / 7.2))
@@ -103,3 +103,25 @@ def test_paper_run_90s(noise):
     assert z[-1] < 0.05                 # observed 0.006
     iae = auvtrack.metrics.iae(res, 10.0)
     assert np.all(iae < 1.0)            # observed [0.067 0.41 0.21]
+
+
+def test_conditional_integration_holds_only_when_it_would_deepen_saturation():
+    """psi = 87 deg, body command (100, 10) N: surge saturates, yet the inertial x command
+    u_x = -4.75 N is small and of the other sign than the excess R (sat(tau) - tau)_x =
+    -1.05 N. The hold decision must follow the excess, not the sign of u."""
+    c = PIDController(anti_windup="conditional")
+    psi = math.radians(87.0)
+    R = _rot(psi)
+    ref = np.array([0.0, 0.0, psi, 0, 0, 0, 0, 0, 0])
+    u_target = R @ np.array([100.0, 10.0, 0.0])
+    for ex in (0.01, -0.01):
+        eta = np.array([ex, 0.0, psi])
+        x0 = u_target + 7.2 * M * (eta - ref[:3])       # integral term giving u = u_target
+        x = x0.copy()
+        tau, _ = _step(c, x, eta, np.zeros(3), ref)
+        np.testing.assert_allclose(tau, [100.0, 10.0, 0.0], atol=1e-9)
+        excess = R @ (np.clip(tau, -c.tau_max, c.tau_max) - tau)
+        rate = -c.integral_gain * M * (eta - ref[:3])
+        # x: integrating at this rate would push u_x against (deeper into) the excess?
+        deepen = rate[0] * excess[0] < 0
+        assert x[0] == (x0[0] if deepen else x0[0] + 1e-3 * rate[0])

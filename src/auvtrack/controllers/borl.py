@@ -160,7 +160,10 @@ def borl_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
 def _gamma_pair(position_gain: float, velocity_gain: float) -> tuple[float, float]:
     """gamma1 <= gamma2 with gamma1 + gamma2 = k_v and 1 + gamma1 gamma2 = k_p."""
     disc = (velocity_gain / 2.0) ** 2 - (position_gain - 1.0)
-    r = math.sqrt(max(disc, 0.0))
+    if disc < 0.0:
+        raise ValueError(f"no real gamma1, gamma2 give position gain {position_gain} and "
+                         f"velocity gain {velocity_gain}")
+    r = math.sqrt(disc)
     return velocity_gain / 2.0 - r, velocity_gain / 2.0 + r
 
 
@@ -205,7 +208,8 @@ class BORLController(Controller):
         critic 1.0, actor 2.0: this library's choice (Wen et al.'s values are for
         a different vessel), with gamma_a > gamma_c so the actor settles between 0
         and the critic (see :mod:`auvtrack.controllers.identifier`); time constant
-        about 1 / (gamma ||S||^2) ~ 0.3-1 s.
+        1 / (gamma ||S||^2), about 0.8 s (S1) and 1.2 s (S2) near zero error; learning
+        stalls (||S||^2 < 0.03) for errors of about 2 and more.
     n_neurons, rbf_low, rbf_high, rbf_width : int, float
         S1 (over z1, 3 inputs) and S2 (over Z2, 6 inputs): n_neurons Gaussian RBFs
         with centres c_j [1, ..., 1], c_j evenly spaced on [rbf_low, rbf_high].
@@ -216,7 +220,7 @@ class BORLController(Controller):
     identifier : bool
         Learn f with the RBF identifier (DESIGN.md §4). Default True.
     identifier_gain, identifier_leakage : float
-        Gamma [-] and sigma [-] of W_f' = Gamma (S_f z2^T - sigma W_f). Default 20 and
+        Gamma [1/s] and sigma [1] of W_f' = Gamma (S_f z2^T - sigma W_f). Default 20 and
         0.01 (this library's choice: Gamma from a sweep 3 ... 40 on the paper scenario,
         summed IAE from 10 s falls from 0.25 to 0.08 and is flat beyond 20; sigma as the
         paper's Omega_i leakage).

@@ -56,17 +56,11 @@ def pid_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
     diag[0] = d0 + p[P_LAMBDA] * e0
     diag[1] = d1 + p[P_LAMBDA + 1] * e1
     diag[2] = d2 + p[P_LAMBDA + 2] * e2
-    for i in range(3, 12):
-        diag[i] = np.nan
-    diag[12] = u0
-    diag[13] = u1
-    diag[14] = u2
-    for i in range(15, 19):
+    for i in range(3, 19):   # no observer, estimate, networks or intermediate control
         diag[i] = np.nan
 
     mode = int(p[P_AW])
     es = (e0, e1, e2)
-    us = (u0, u1, u2)
     xs = (x0, x1, x2)
     for i in range(3):
         rate = -p[P_KI + i] * es[i]          # I' = -Ki e
@@ -74,8 +68,9 @@ def pid_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
             # back-calculation (Astrom and Hagglund): I' = -Ki e + (u_sat - u) / T_t
             rate += xs[i] / p[P_TT]
         elif mode == 2:
-            # conditional integration: hold I while saturated and integrating would deepen it
-            if abs(xs[i]) > 1e-12 and rate * us[i] > 0.0:
+            # conditional integration: hold I while saturated and integrating would deepen
+            # it, i.e. push u against the excess R (sat(tau) - tau) the actuators cut
+            if abs(xs[i]) > 1e-12 and rate * xs[i] < 0.0:
                 rate = 0.0
         x[i] += dt * rate
 
@@ -93,7 +88,7 @@ class PIDController(Controller):
     the force gains are these times the nominal inertia (m11 for x, m22 for y, m33
     for yaw) -- the only model number a PID tuner needs. The integral gain
     k_i = 2 1/s^3 is this library's choice: s^3 + 6 s^2 + 7.2 s + 2 has the PD poles
-    moved only slightly (-4.5, -1.1) plus a slow integral pole at -0.41 1/s.
+    moved from (-4.34, -1.66) to (-4.50, -1.10) plus a slow integral pole at -0.41 1/s.
 
     Anti-windup (default back-calculation, Astrom and Hagglund): the integral term I
     follows I' = -K_i e + (u_sat - u) / T_t, where u_sat - u is the part of the command

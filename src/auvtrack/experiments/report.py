@@ -42,7 +42,10 @@ DESCRIPTIONS = {
         "v = −BᵀPX − ½BᵀŴ_aᵀS(X) with P from the continuous algebraic Riccati equation, "
         "simplified critic/actor weight laws over the 6-dimensional X, and an RBF "
         "identifier for the rest of the dynamics. Q is chosen so that the LQR gains equal "
-        "the proposed controller's linear gains (DESIGN §4)."),
+        "the proposed controller's linear gains (DESIGN §4). Departures from DESIGN §4, "
+        "both options: the identifier is driven by BᵀPX (identifier_error = riccati; the "
+        "velocity error alone, as DESIGN writes, cannot remove a constant f), and the "
+        "kinematic term Ṙν is known (kinematic_term)."),
     "b-orl": (
         "Reconstruction (the paper cites ref. [21], Wen et al. 2019, but prints no law): "
         "optimised backstepping. Two backstepping steps on the transformed model, each "
@@ -50,7 +53,11 @@ DESCRIPTIONS = {
         "position error, then the intermediate control from the velocity error, the "
         "simplified critic/actor laws of that family, the nominal inertia to map it to "
         "forces, and an RBF identifier for the unknown dynamics. Gains give the same "
-        "linear bandwidth as the proposed K_s s term (DESIGN §4)."),
+        "linear bandwidth as the proposed K_s s term (DESIGN §4): γ1 + γ2 = 6 and "
+        "1 + γ1γ2 = 7.2. Departure from DESIGN §4, an option: the intermediate control "
+        "adds the derivative α̇ of the virtual control, computed analytically "
+        "(virtual_derivative = analytic; 'identifier' leaves it to the identifier as "
+        "DESIGN prints), without which the equal-bandwidth rule does not hold."),
     "pid": (
         "Classical baseline (not in the paper): PID on the pose error with anti-windup, "
         "same limits and scenario; gives the RL results context."),
