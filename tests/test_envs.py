@@ -151,7 +151,7 @@ def test_other_reference_and_options(gym):
 
 
 @pytest.mark.parametrize("kwargs, field", [
-    ({"control_period": 0.0015}, "dt"), ({"duration": -1.0}, "duration"),
+    ({"control_period": 0.0015}, "control_period"), ({"duration": -1.0}, "duration"),
     ({"reference": "sine"}, "reference"), ({"render_mode": "human"}, "render_mode"),
     ({"position_weight": -1.0}, "position_weight"), ({"max_position_error": 0}, "max_position")])
 def test_bad_arguments(gym, kwargs, field):
@@ -187,3 +187,21 @@ def test_import_auvtrack_does_not_import_gymnasium():
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "False"
+
+
+def test_episode_end_and_timing_are_enforced():
+    gym = pytest.importorskip("gymnasium")
+    from auvtrack import ConfigError
+    from auvtrack.envs import TrackingEnv
+
+    env = TrackingEnv(duration=0.1)
+    env.reset(seed=0)
+    results = [env.step(np.zeros(3)) for _ in range(2)]
+    assert results[-1][3] is True                      # truncated after 0.1 s / 0.05 s
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(np.zeros(3))
+    with pytest.raises(ConfigError, match="control_period"):
+        TrackingEnv(control_period=0.0015)
+    with pytest.raises(ConfigError, match="duration"):
+        TrackingEnv(duration=1.02)
+    assert gym is not None

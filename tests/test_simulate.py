@@ -93,3 +93,18 @@ def test_observer_velocity_option_runs():
         duration=30.0, controller_options={"velocity_source": "observer"}))
     assert res.ok
     assert comprehensive_error(res)[-1] < 0.3
+
+
+def test_record_every_keeps_the_final_sample():
+    full = auvtrack.simulate(auvtrack.scenarios.paper(duration=2.0))
+    dec = auvtrack.simulate(auvtrack.scenarios.paper(duration=2.0, record_every=7))
+    assert dec.t[-1] == pytest.approx(2.0) and dec.t[-2] == pytest.approx(1.995)
+    np.testing.assert_array_equal(dec.eta[-1], full.eta[-1])
+    np.testing.assert_array_equal(dec.eta[:-1], full.eta[:-1:7])
+    sparse = auvtrack.simulate(auvtrack.scenarios.paper(duration=1.0, record_every=100000))
+    np.testing.assert_array_equal(sparse.t, [0.0, 1.0])
+
+
+def test_a_run_too_large_for_memory_is_refused_before_work():
+    with pytest.raises(auvtrack.ConfigError, match="simulation.duration.*GiB"):
+        auvtrack.simulate(auvtrack.scenarios.paper(duration=1e7))

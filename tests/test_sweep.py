@@ -16,6 +16,9 @@ def test_parse_helpers():
                                                            [[0, 1], [2.5, 3]])
     assert parse_set("controller.kind=proposed,l-orl")[1] == ["proposed", "l-orl"]
     assert parse_seeds("0-3,7") == [0, 1, 2, 3, 7]
+    assert parse_set('simulation.name="a,b",c')[1] == ["a,b", "c"]
+    with pytest.raises(ConfigError, match="empty"):
+        parse_seeds("5-3")
     with pytest.raises(ConfigError, match="--seeds"):
         parse_seeds("a-b")
     with pytest.raises(ConfigError, match="--set"):
@@ -50,6 +53,10 @@ def test_sweep_writes_rows_as_it_goes_and_resumes(tmp_path):
                       progress=lambda k, n: seen.append(k))
     assert seen == [3, 4]
     assert [r["iae0_x"] for r in again.rows] == [r["iae0_x"] for r in res.rows]
+    # resuming a different sweep in the same folder is refused, not silently mixed
+    with pytest.raises(ConfigError, match="--resume.*different sweep"):
+        run_sweep(BASE, grid={"controller.feedback_gain": [8.0, 10.0]}, seeds=[0, 1],
+                  out=tmp_path, workers=1, resume=True)
 
 
 def test_noise_seeds_differ_and_divergence_is_recorded(tmp_path):
@@ -80,6 +87,6 @@ def test_cli_sweep(tmp_path, capsys):
                  str(tmp_path)])
     assert code == 0
     assert (tmp_path / "summary.csv").read_text().splitlines()[0].startswith(
-        "simulation.duration,controller.feedback_gain,runs,ok,iae_x_mean")
+        "simulation.duration,controller.feedback_gain,runs,ok,iae_x_n,iae_x_mean")
     assert main(["sweep", "--set", "controller.nope=1", "--out", str(tmp_path)]) == 2
     assert "controller.nope" in capsys.readouterr().err

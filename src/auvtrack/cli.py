@@ -11,7 +11,6 @@ import csv
 import inspect
 import json
 import math
-import os
 import sys
 import time
 from pathlib import Path
@@ -19,6 +18,7 @@ from typing import Optional
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from ._validation import ConfigError
@@ -91,8 +91,12 @@ def _prepare_out(out: Path) -> Path:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise ConfigError(f"--out: cannot create {out} ({exc.strerror})") from None
-    if not os.access(out, os.W_OK):
-        raise ConfigError(f"--out: {out} is not writable")
+    probe = out / ".auvtrack-write-test"
+    try:   # os.access says yes to root and on special file systems: try for real
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        raise ConfigError(f"--out: cannot write into {out} ({exc.strerror})") from None
     return out
 
 
@@ -170,10 +174,10 @@ def run(
     scenario = build_scenario(cfg)
     out = _prepare_out(out)
     sim = cfg.simulation
-    stdout.print(f"[bold]{sim.name}[/]: {scenario.controller.name} controller, "
+    stdout.print(f"[bold]{escape(sim.name)}[/]: {scenario.controller.name} controller, "
                  f"{sim.duration:g} s at {sim.time_step:g} s, seed {sim.seed}")
 
-    bar = _DelayedProgress(f"simulating {sim.name}")
+    bar = _DelayedProgress(f"simulating {escape(sim.name)}")
     try:
         res = simulate(scenario, progress=bar, chunk_seconds=max(sim.duration / 100.0,
                                                                    sim.time_step))
@@ -250,7 +254,7 @@ def check(
 
     cfg = _load(config)
     rows = check_conditions(cfg)
-    table = Table(title=f"Design conditions: {cfg.simulation.name}", title_justify="left")
+    table = Table(title=f"Design conditions: {escape(cfg.simulation.name)}", title_justify="left")
     for col, just in (("condition", "left"), ("source", "left"), ("lhs", "right"),
                       ("", "center"), ("rhs", "right"), ("result", "center")):
         table.add_column(col, justify=just, no_wrap=col != "source")
@@ -297,7 +301,12 @@ def reproduce(
     files = report.get("files", [])
     stdout.print(f"wrote {len(files)} files to {out}" if files else f"results in {out}")
     for line in report.get("findings", [])[:10]:
-        stdout.print(f"  {line}")
+        stdout.print(f"  {line}", markup=False)
+    failed = [name for name, rec in report.get("runs", {}).items() if rec["status"] != "ok"]
+    if failed:
+        stderr.print(f"auvtrack: {len(failed)} of {len(report['runs'])} runs did not finish "
+                     f"ok: {', '.join(failed)} (see report.md)", markup=False, soft_wrap=True)
+        raise typer.Exit(1)
 
 
 @app.command()
@@ -316,7 +325,9 @@ def sweep(
                                   "case finishes, and summary.csv."),
     workers: Optional[int] = typer.Option(None, "--workers", "-j", min=1,
                                           help="Worker processes (default: all CPUs)."),
-    resume: bool = typer.Option(False, "--resume", help="Skip cases already in DIR/cases.jsonl."),
+    resume: bool = typer.Option(False, "--resume",
+                                help="Skip cases already in DIR/cases.jsonl (the same sweep: "
+                                     "config, --set and --seeds unchanged)."),
     metric: str = typer.Option("iae_x", "--metric",
                                help="Metric summarised per grid point in the printed table "
                                     "and summary.csv (a column of cases.csv)."),
@@ -330,6 +341,12 @@ def sweep(
     base = {} if config is None else read_toml(config)
     grid = grid_from_sets(set_)
     seed_list = parse_seeds(seeds)
+    noisy = bool(base.get("sensor_noise", {}).get("enabled")) or any(
+        v is True for v in grid.get("sensor_noise.enabled", []))
+    if len(seed_list) > 1 and not noisy:
+        stderr.print("auvtrack: warning: sensor noise is off, so every seed gives the same run; "
+                     "add --set sensor_noise.enabled=true or [sensor_noise] enabled = true",
+                     markup=False, soft_wrap=True)
     out = _prepare_out(out)
     bar = _DelayedProgress("sweep", delay=0.0)
     try:

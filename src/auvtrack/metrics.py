@@ -76,15 +76,23 @@ def saturation_fraction(res, t0: float = 0.0, *, tol: float = 1e-9) -> np.ndarra
 def summary(res, t0: float = 10.0) -> dict:
     """Every metric of this module as a flat dict of floats (keys like ``iae_x``).
 
-    Metrics from ``t0`` are left out when the run ends before ``t0``; those over
-    the whole run (``iae0_*``, energy, saturation, final error) are always there
-    once the run has two samples.
+    Every key is always there (same columns for every run); metrics from ``t0``
+    are NaN when the run ends before ``t0``, and all metrics are NaN for a run
+    with fewer than two samples.
     """
     out = {"status": res.status, "t_stop": float(res.t_stop), "t0": float(t0)}
+    windowed = (("iae", iae), ("ise", ise), ("itae", itae), ("rms", rms), ("peak", peak))
+    for name, _ in windowed + (("iae0", None),):
+        for label in ("x", "y", "psi"):
+            out[f"{name}_{label}"] = float("nan")
+    out["energy"] = float("nan")
+    for label in ("x", "y", "psi"):
+        out[f"saturated_{label}"] = float("nan")
+    out["z_final"] = float("nan")
     if len(res.t) < 2:
         return out
     if res.t[-1] > t0:
-        for name, fn in (("iae", iae), ("ise", ise), ("itae", itae), ("rms", rms), ("peak", peak)):
+        for name, fn in windowed:
             for label, v in zip(("x", "y", "psi"), fn(res, t0)):
                 out[f"{name}_{label}"] = float(v)
     for label, v in zip(("x", "y", "psi"), iae(res, 0.0)):

@@ -46,17 +46,23 @@ def parse_value(text: str):
 def parse_set(option: str) -> tuple[str, list]:
     """``"controller.feedback_gain=4,6,8"`` -> ("controller.feedback_gain", [4, 6, 8]).
 
-    Commas inside brackets belong to one value: ``initial.position=[0,1],[2,3]``.
+    Commas inside brackets or quotes belong to one value: ``initial.position=[0,1],[2,3]``,
+    ``simulation.name="a,b"``.
     """
     key, sep, values = option.partition("=")
     key = key.strip()
     if not sep or not key or "." not in key:
         raise ConfigError(f"--set {option!r}: expected SECTION.KEY=VALUE[,VALUE...]")
-    parts, depth, cur = [], 0, ""
+    parts, depth, quote, cur = [], 0, "", ""
     for ch in values:
-        depth += ch == "["
-        depth -= ch == "]"
-        if ch == "," and depth == 0:
+        if quote:
+            quote = "" if ch == quote else quote
+        elif ch in "\"'":
+            quote = ch
+        else:
+            depth += ch == "["
+            depth -= ch == "]"
+        if ch == "," and depth == 0 and not quote:
             parts.append(cur)
             cur = ""
         else:
@@ -73,7 +79,11 @@ def parse_seeds(text: str) -> list[int]:
     try:
         for part in text.split(","):
             lo, sep, hi = part.strip().partition("-")
+            if sep and int(hi) < int(lo):
+                raise ConfigError(f"--seeds: the range {part.strip()!r} is empty (write low-high)")
             seeds.extend(range(int(lo), int(hi) + 1) if sep else [int(lo)])
+    except ConfigError:
+        raise
     except ValueError:
         raise ConfigError(f"--seeds: expected N, N-M or a comma list, got {text!r}") from None
     if not seeds or min(seeds) < 0:
@@ -179,7 +189,8 @@ class SweepResult:
         return pd.DataFrame(self.rows)
 
     def aggregate(self, metric: str = "iae_x") -> list[dict]:
-        """Mean, std, min and max of ``metric`` over seeds, per grid point, for ok cases."""
+        """Per grid point: cases, cases ok, and mean, std, min and max of ``metric`` over the
+        ok cases where it is finite (``<metric>_n`` of them)."""
         groups: dict = {}
         for r in self.rows:
             key = tuple((k, r[k]) for k in r if k not in ("case", "seed", "status", "t_stop",
@@ -187,11 +198,13 @@ class SweepResult:
             groups.setdefault(key, []).append(r)
         out = []
         for key, rows in groups.items():
-            vals = [r[metric] for r in rows if r["status"] == "ok" and math.isfinite(r[metric])]
+            ok = [r for r in rows if r["status"] == "ok"]
+            vals = [r[metric] for r in ok if math.isfinite(r[metric])]
             n = len(vals)
             mean = sum(vals) / n if n else math.nan
             std = math.sqrt(sum((v - mean) ** 2 for v in vals) / (n - 1)) if n > 1 else math.nan
-            out.append({**dict(key), "runs": len(rows), "ok": n, f"{metric}_mean": mean,
+            out.append({**dict(key), "runs": len(rows), "ok": len(ok), f"{metric}_n": n,
+                        f"{metric}_mean": mean,
                         f"{metric}_std": std, f"{metric}_min": min(vals, default=math.nan),
                         f"{metric}_max": max(vals, default=math.nan)})
         return out
@@ -252,13 +265,19 @@ def run_sweep(base: dict | None = None, *, grid: dict | None = None,
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
         jsonl, csv_path = out / "cases.jsonl", out / "cases.csv"
+        definition = {"base": base or {}, "grid": grid or {}, "seeds": list(seeds)}
+        defpath = out / "sweep.json"
         if resume:
+            if defpath.exists() and json.loads(defpath.read_text()) != json.loads(
+                    json.dumps(definition)):
+                raise ConfigError(f"--resume: {out} holds a different sweep (base, grid or "
+                                  f"seeds differ from {defpath}); use another --out or drop "
+                                  f"--resume")
             done = _done_cases(jsonl)
         else:
             for p in (jsonl, csv_path):
                 p.unlink(missing_ok=True)
-        (out / "sweep.json").write_text(json.dumps(
-            {"base": base or {}, "grid": grid or {}, "seeds": list(seeds)}, indent=2))
+        defpath.write_text(json.dumps(definition, indent=2))
     todo = [c for c in cases if c.case_id not in done]
     rows: dict[int, dict] = {k: v for k, v in done.items()}
     header = ["case", *(grid or {}).keys(), "seed", "status", "t_stop", *METRIC_COLUMNS,

@@ -158,11 +158,16 @@ class TrackingEnv(gym.Env):
                            tau_max=tau_max, sensor_noise=sensor_noise)
         self.reference = reference
         self.control_period = scalar("control_period", control_period, positive=True)
-        self._substeps = self.plant.substeps(self.control_period)
+        try:
+            self._substeps = self.plant.substeps(self.control_period)
+        except ConfigError:
+            raise ConfigError(f"control_period: must be a positive multiple of time_step "
+                              f"({time_step:g} s), got {self.control_period:g}") from None
         self.duration = scalar("duration", duration, positive=True)
-        self.n_steps = int(round(self.duration / self.control_period))
-        if self.n_steps < 1:
-            raise ConfigError(f"duration: must be at least one control_period "
+        ratio = self.duration / self.control_period
+        self.n_steps = int(round(ratio))
+        if self.n_steps < 1 or abs(ratio - self.n_steps) > 1e-9 * max(ratio, 1.0):
+            raise ConfigError(f"duration: must be a positive multiple of control_period "
                               f"({self.control_period:g} s), got {self.duration:g}")
         self.randomize_start = randomize_start
         self.start_offset = vector("start_offset", start_offset, 3, nonnegative=True)
@@ -227,10 +232,14 @@ class TrackingEnv(gym.Env):
         noise_seed = int(self.np_random.integers(0, 2**63 - 1))
         self.plant.reset(eta0, nu0, seed=noise_seed)
         self._k = 0
+        self._done = False
         self._path = [(float(eta0[0]), float(eta0[1]))]
         return self._observation(), self._info()
 
     def step(self, action):
+        if getattr(self, "_done", True):
+            raise RuntimeError("step() after the episode ended (or before reset()): call "
+                               "reset() first")
         a = np.asarray(action, dtype=np.float64)
         if a.shape != (3,):
             raise ValueError(f"action: expected shape (3,), got {a.shape}")
@@ -256,6 +265,7 @@ class TrackingEnv(gym.Env):
         else:
             reward = -cost
         truncated = (not terminated) and self._k >= self.n_steps
+        self._done = terminated or truncated
         return self._observation(), float(reward), terminated, truncated, self._info()
 
     def render(self):

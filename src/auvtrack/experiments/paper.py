@@ -36,6 +36,9 @@ from .tables import (ABLATION_COLUMNS, EXTRA_COLUMNS, REDUCTION_COLUMNS, SENSITI
                      TABLE1_COLUMNS, _extra, _iae_table, _reductions, _sensitivity, fmt,
                      md_table, write_table)
 
+PAPER_TIME_STEP = 0.001   # [s], DESIGN.md section 3
+
+
 # --------------------------------------------------------------------------- main
 def _progress(enabled: bool, total: int):
     if not enabled:
@@ -73,8 +76,14 @@ def reproduce(out: Path, *, duration: float = 90.0, progress: bool = True, seed:
         dicts), ``runs`` (run records by name), ``findings`` (statements),
         ``files`` (paths written) and ``elapsed_s``.
     """
+    from .._validation import ConfigError, scalar
     from .report import write_report
 
+    duration = scalar("duration", duration, positive=True)
+    steps = duration / PAPER_TIME_STEP
+    if abs(steps - round(steps)) > 1e-9 * max(steps, 1.0) or round(steps) < 1:
+        raise ConfigError(f"duration: must be a positive multiple of the paper's time step "
+                          f"({PAPER_TIME_STEP} s), got {duration}")
     start = time.perf_counter()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

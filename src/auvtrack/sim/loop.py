@@ -51,8 +51,9 @@ def _closed_loop_template(vp, p, x, ref, noise, tau_max, h, control_every, recor
             for i in range(3):
                 if not math.isfinite(tau_cmd[i]):
                     return STATUS_NONFINITE, k
-        if k % record_every == 0:
-            j = k // record_every
+        if k % record_every == 0 or k == n_steps:
+            # the last step is always recorded, in the last row
+            j = k // record_every if k % record_every == 0 else out_eta.shape[0] - 1
             for i in range(3):
                 out_eta[j, i] = eta[i]
                 out_nu[j, i] = nu[i]

@@ -4,7 +4,11 @@ from __future__ import annotations
 
 from typing import Callable
 
+import os
+
 import numpy as np
+
+from .._validation import ConfigError
 
 from ..controllers.base import DIAG_SLOTS, N_DIAG
 from .loop import STATUS_NONFINITE, compiled_loop
@@ -16,6 +20,25 @@ def _steps(scenario) -> tuple[int, int]:
     n = int(round(scenario.duration / h))
     every = int(round(scenario.controller.sample_time / h))
     return n, max(every, 1)
+
+
+_BYTES_PER_STEP = (9 + 6 + 1) * 8        # reference, noise and time grid, every step
+_BYTES_PER_ROW = (4 * 3 + N_DIAG) * 8    # recorded series
+
+
+def _check_memory(n: int, n_rec: int, scenario) -> None:
+    """Refuse, before allocating, a run whose arrays would not fit in half the memory."""
+    need = (n + 1) * _BYTES_PER_STEP + n_rec * _BYTES_PER_ROW
+    try:
+        total = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - non-POSIX
+        total = 16 * 2 ** 30
+    if need > total / 2:
+        raise ConfigError(
+            f"simulation.duration: {scenario.duration:g} s at time_step {scenario.time_step:g} s "
+            f"is {n + 1:,} steps and needs {need / 2 ** 30:.1f} GiB, more than half of this "
+            f"machine's {total / 2 ** 30:.0f} GiB; shorten the run, enlarge time_step or raise "
+            f"record_every")
 
 
 def simulate(scenario, *, progress: Callable[[float], None] | None = None,
@@ -43,6 +66,12 @@ def simulate(scenario, *, progress: Callable[[float], None] | None = None,
     h = scenario.time_step
     n, control_every = _steps(scenario)
     record_every = scenario.record_every
+    # recorded steps: every record_every-th, and always the last one
+    _check_memory(n, n // record_every + 2, scenario)
+    rec_idx = np.arange(0, n + 1, record_every)
+    if rec_idx[-1] != n:
+        rec_idx = np.append(rec_idx, n)
+    n_rec = rec_idx.size
     t_grid = np.arange(n + 1) * h
     ref = scenario.reference.evaluate(t_grid).stacked()
     rng = np.random.default_rng(scenario.seed)
@@ -56,7 +85,6 @@ def simulate(scenario, *, progress: Callable[[float], None] | None = None,
     p = ctrl.params_vector()
     x = ctrl.initial_state(eta + noise[0, :3], nu + noise[0, 3:])
     tau_max = np.asarray(scenario.tau_max, dtype=np.float64)
-    n_rec = n // record_every + 1
     out_eta = np.full((n_rec, 3), np.nan)
     out_nu = np.full((n_rec, 3), np.nan)
     out_tau_cmd = np.full((n_rec, 3), np.nan)
@@ -87,7 +115,7 @@ def simulate(scenario, *, progress: Callable[[float], None] | None = None,
         rows, state, message, t_stop = n_rec, "ok", "", n * h
     else:
         t_stop = k * h
-        rows = min(k // record_every + 1, n_rec)
+        rows = int(np.searchsorted(rec_idx, k, side="right"))
         # the state reached at the stop is the last row, even between records
         if status == STATUS_NONFINITE:
             message = f"non-finite state, weights or input at t = {t_stop:.3f} s"
@@ -95,15 +123,15 @@ def simulate(scenario, *, progress: Callable[[float], None] | None = None,
             message = (f"tracking error or velocity beyond divergence_bound = "
                        f"{scenario.divergence_bound:g} at t = {t_stop:.3f} s")
         state = "diverged"
-        if k % record_every == 0 and rows - 1 < n_rec:
+        if rec_idx[rows - 1] == k:
             out_eta[rows - 1] = eta
             out_nu[rows - 1] = nu
     sl = slice(0, rows)
-    rec = slice(0, rows * record_every, record_every)
+    rec = rec_idx[:rows]
     d = out_diag[sl]
     return Result(
-        t=t_grid[rec][:rows], eta=out_eta[sl], nu=out_nu[sl], eta_d=ref[rec, 0:3][:rows],
-        eta_d_dot=ref[rec, 3:6][:rows], eta_d_ddot=ref[rec, 6:9][:rows],
+        t=t_grid[rec], eta=out_eta[sl], nu=out_nu[sl], eta_d=ref[rec, 0:3],
+        eta_d_dot=ref[rec, 3:6], eta_d_ddot=ref[rec, 6:9],
         tau_cmd=out_tau_cmd[sl], tau=out_tau[sl], s=d[:, DIAG_SLOTS["s"]],
         f_hat=d[:, DIAG_SLOTS["f_hat"]], m_hat=d[:, DIAG_SLOTS["m_hat"]],
         chi=d[:, DIAG_SLOTS["chi"]], delta_m=d[:, DIAG_SLOTS["delta_m"]],
