@@ -13,7 +13,8 @@ from auvtrack.experiments import reproduce
 from auvtrack.scenarios import paper
 from auvtrack.sim import simulate
 
-TABLES = ("table1", "table2", "reductions", "table_extra", "ablation", "sensitivity")
+TABLES = ("table1", "table2", "reductions", "table_extra", "ablation", "sensitivity",
+          "noise_scale")
 
 
 @pytest.fixture(scope="module")
@@ -82,6 +83,17 @@ def test_ablation_and_sensitivity_tables(short):
     # the printed eq. (41) below kappa never starts chi: same run as far as chi stays tiny
     hold = next(r for r in sens if r["option"] == "aux_below_threshold")
     assert abs(hold["change_x"]) < 1.0
+
+
+def test_noise_magnitude_table(short):
+    _, tab = short
+    rows = tab["noise_scale"]
+    assert [(r["method"], r["scale"]) for r in rows] == [
+        (m, k) for m in ("Proposed", "L-ORL", "B-ORL") for k in (0.0, 1.0, 3.0, 10.0)]
+    by = {r["run"]: r for r in rows}
+    assert by["proposed"]["change_x"] == 0.0
+    # 12 s runs end before the 50-55 s window opens: noise cannot change anything yet
+    assert by["b-orl+noise-x10"]["iae_y"] == by["b-orl"]["iae_y"]
 
 
 def test_paper_reductions_formula():

@@ -80,6 +80,15 @@ def findings(tables: dict, records: dict) -> list[str]:
                            + ", ".join(f"{100 * v:+.1f} %" for v in a)
                            + " (x, y, ψ); the paper's Table 2 vs Table 1: "
                            + ", ".join(f"{100 * v:+.1f} %" for v in b) + ".")
+    ns = [r for r in tables.get("noise_scale", []) if r["method"] == LABELS["proposed"]
+          and r["scale"] > 1 and r["status"] == "ok"]
+    if ns:
+        out.append("Noise magnitude (not given in the paper): the proposed IAE changes by "
+                   + "; ".join(f"×{r['scale']:g}: " + ", ".join(
+                       f"{r[f'change_{c}']:+.1f} %" for c in CHANNELS) for r in ns)
+                   + " (x, y, ψ) against no noise; the paper's Table 2 against Table 1: "
+                   + ", ".join(f"{100 * (PAPER_TABLE2['proposed'][i] / PAPER_TABLE1['proposed'][i] - 1):+.1f} %"
+                               for i in range(3)) + ".")
     best2 = []
     for c in CHANNELS:
         vals = {r["method"]: r[f"iae_{c}"] for r in tables["table2"]

@@ -32,9 +32,9 @@ from ..plots import LABELS, comprehensive_error_figure, paper_figures, save
 from .findings import findings
 from .runs import (ABLATION_ROWS, CHANNELS, IAE_T0, PAPER_CONTROLLERS, PAPER_REDUCTIONS,
                    PAPER_TABLE1, PAPER_TABLE2, RUNS, SENSITIVITY, RunSpec, _write_record, run_one)
-from .tables import (ABLATION_COLUMNS, EXTRA_COLUMNS, REDUCTION_COLUMNS, SENSITIVITY_COLUMNS,
-                     TABLE1_COLUMNS, _extra, _iae_table, _reductions, _sensitivity, fmt,
-                     md_table, write_table)
+from .tables import (ABLATION_COLUMNS, EXTRA_COLUMNS, NOISE_COLUMNS, REDUCTION_COLUMNS,
+                     SENSITIVITY_COLUMNS, TABLE1_COLUMNS, _extra, _iae_table, _noise_scale,
+                     _reductions, _sensitivity, fmt, md_table, write_table)
 
 PAPER_TIME_STEP = 0.001   # [s], DESIGN.md section 3
 
@@ -58,7 +58,7 @@ def reproduce(out: Path, *, duration: float = 90.0, progress: bool = True, seed:
     ----------
     out : Path
         Output folder (created). Receives ``table1``, ``table2``, ``reductions``,
-        ``table_extra``, ``ablation``, ``sensitivity`` (``.csv`` and ``.md``), ``fig02_*.png`` ... ``fig11_*.png``,
+        ``table_extra``, ``ablation``, ``sensitivity``, ``noise_scale`` (``.csv`` and ``.md``), ``fig02_*.png`` ... ``fig11_*.png``,
         ``report.md``, ``report.html`` and ``runs/<name>.json``.
     duration : float
         Simulated time of each run [s]; the paper's is 90 s.
@@ -120,6 +120,7 @@ def reproduce(out: Path, *, duration: float = 90.0, progress: bool = True, seed:
     }
     tables["ablation"] = _iae_table(records, [(n, None) for n in ABLATION_ROWS], {})
     tables["sensitivity"] = _sensitivity(records, runs)
+    tables["noise_scale"] = _noise_scale(records)
     tables["reductions"] = _reductions(tables["table1"])
     tables["table_extra"] = _extra(records, runs)
     md = {"table1": write_table(out, "table1", tables["table1"], TABLE1_COLUMNS),
@@ -128,7 +129,8 @@ def reproduce(out: Path, *, duration: float = 90.0, progress: bool = True, seed:
           "table_extra": write_table(out, "table_extra", tables["table_extra"], EXTRA_COLUMNS),
           "ablation": write_table(out, "ablation", tables["ablation"], ABLATION_COLUMNS),
           "sensitivity": write_table(out, "sensitivity", tables["sensitivity"],
-                                     SENSITIVITY_COLUMNS)}
+                                     SENSITIVITY_COLUMNS),
+          "noise_scale": write_table(out, "noise_scale", tables["noise_scale"], NOISE_COLUMNS)}
 
     def pick(group_names):
         return {records[n]["label"]: results[n] for n in group_names if n in results}

@@ -20,8 +20,8 @@ from ..scenarios import paper_noise
 from ..vehicles import paper_auv
 from .findings import in_short
 from .runs import IAE_T0, RUNS
-from .tables import (ABLATION_COLUMNS, EXTRA_COLUMNS, REDUCTION_COLUMNS, SENSITIVITY_COLUMNS,
-                     TABLE1_COLUMNS, fmt)
+from .tables import (ABLATION_COLUMNS, EXTRA_COLUMNS, NOISE_COLUMNS, REDUCTION_COLUMNS,
+                     SENSITIVITY_COLUMNS, TABLE1_COLUMNS, fmt)
 
 DAMPING_BASIS = ("1", "|u|", "|v|", "|r|", "u²", "v²", "r²")
 DISTURBANCE_BASIS = ("1", "u", "v", "r", "u²", "v²", "r²", "u³", "v³", "r³", "sin u", "sin v",
@@ -221,8 +221,8 @@ def build_blocks(*, tables, records, findings, figures, timing, duration, seed,
     for spec in runs:
         rec = records.get(spec.name)
         variant = spec.group in ("matched", "ablation")
-        if spec.group == "sensitivity":
-            continue  # one option each, listed in their own table
+        if spec.group in ("sensitivity", "noise-scale"):
+            continue  # one change each, listed in their own tables
         if rec is None or spec.noise or (spec.controller in seen and not variant):
             continue
         seen.add(spec.controller)
@@ -250,6 +250,11 @@ def build_blocks(*, tables, records, findings, figures, timing, duration, seed,
     B.append(_table_block(tables["table1"], TABLE1_COLUMNS))
     B.append(("h2", "Table 2: IAE with sensor noise (Remark 6)"))
     B.append(_table_block(tables["table2"], TABLE1_COLUMNS))
+    B.append(("h2", "Noise magnitude"))
+    B.append(("p", "Remark 6 gives no magnitude for its sensor noise. The same 50–55 s window "
+                   "with the default standard deviations multiplied by 1, 3 and 10; change = "
+                   "IAE / IAE without noise − 1."))
+    B.append(_table_block(tables["noise_scale"], NOISE_COLUMNS))
     B.append(("h2", "IAE reductions claimed in Section 4"))
     B.append(("p", "The paper's percentages are (IAE_other − IAE_proposed) / IAE_proposed "
                    "(e.g. (2.237 − 1.547) / 1.547 = 44.6 %); the column 'paper Table 1 by "

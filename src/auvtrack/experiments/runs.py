@@ -12,7 +12,8 @@ import numpy as np
 
 from .. import metrics
 from ..controllers import CONTROLLERS
-from ..scenarios import paper
+from ..scenarios import paper, paper_noise
+from ..sensors import SensorNoise
 from ..sim import simulate
 from ..vehicles import paper_auv
 
@@ -37,7 +38,8 @@ class RunSpec:
     name : file stem and key ("proposed+noise"); controller : registered name;
     noise : Remark 6 noise on; options : controller keyword options;
     label : display name; group : "paper", "noise", "classical", "matched" or
-    "ablation"; note : what a variant changes and why (matched and ablation rows).
+    "ablation", "sensitivity" or "noise-scale"; note : what a variant changes and why;
+    noise_scale : factor on the Remark 6 noise standard deviations (noise runs).
     """
 
     name: str
@@ -47,6 +49,7 @@ class RunSpec:
     label: str = ""
     group: str = "paper"
     note: str = ""
+    noise_scale: float = 1.0
 
 
 def _matched_inertia() -> tuple:
@@ -104,6 +107,14 @@ RUNS = RUNS + tuple(
     RunSpec(f"sensitivity-{i:02d}", "proposed", False, {opt: val},
             label=f"{opt} = {val}", group="sensitivity", note=why)
     for i, (opt, val, why) in enumerate(SENSITIVITY))
+NOISE_SCALES = (3.0, 10.0)
+"""Factors on the Remark 6 noise (std [0.1 m, 0.1 m, 0.02 rad]) for the noise-magnitude runs."""
+RUNS = RUNS + tuple(
+    RunSpec(f"{ctrl}+noise-x{scale:g}", ctrl, True, label=f"{label}, noise ×{scale:g}",
+            group="noise-scale", noise_scale=scale,
+            note="Remark 6 gives no magnitude: the same window with larger noise")
+    for ctrl, label in (("proposed", "Proposed"), ("l-orl", "L-ORL"), ("b-orl", "B-ORL"))
+    for scale in NOISE_SCALES)
 
 ABLATION_ROWS = ("proposed", "proposed-matched", "proposed-compensated", "l-orl",
                  "l-orl-no-identifier", "b-orl", "b-orl-no-identifier")
@@ -136,7 +147,8 @@ def _num(v) -> float:
 def run_one(spec: RunSpec, *, duration: float, seed: int, t0: float) -> tuple[dict, object]:
     """Simulate one spec; returns (record, Result or None). Never raises for a bad run."""
     rec = {"name": spec.name, "label": spec.label, "controller": spec.controller,
-           "noise": spec.noise, "options": spec.options, "group": spec.group, "seed": seed,
+           "noise": spec.noise, "noise_scale": spec.noise_scale if spec.noise else 0.0,
+           "options": spec.options, "group": spec.group, "seed": seed,
            "duration": duration, "t0": t0}
     if spec.controller not in CONTROLLERS:
         rec.update(status="unavailable", message=f"controller {spec.controller!r} is not "
@@ -145,7 +157,13 @@ def run_one(spec: RunSpec, *, duration: float, seed: int, t0: float) -> tuple[di
         return rec, None
     start = time.perf_counter()
     try:
-        sc = paper(spec.controller, sensor_noise=spec.noise, seed=seed, duration=duration,
+        noise = spec.noise
+        if noise and spec.noise_scale != 1.0:
+            base = paper_noise()
+            noise = SensorNoise(eta_std=base.eta_std * spec.noise_scale,
+                                nu_std=base.nu_std * spec.noise_scale, start=base.start,
+                                stop=base.stop)
+        sc = paper(spec.controller, sensor_noise=noise, seed=seed, duration=duration,
                    controller_options=dict(spec.options) or None)
         res = simulate(sc)
     except Exception as exc:  # a broken controller must not stop the reproduction

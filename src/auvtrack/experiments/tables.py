@@ -8,7 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .runs import (CHANNELS, PAPER_REDUCTIONS, PAPER_TABLE1, RUNS, _num)
+from .runs import (CHANNELS, NOISE_SCALES, PAPER_CONTROLLERS, PAPER_REDUCTIONS, PAPER_TABLE1,
+                   RUNS, _num)
 from ..plots import LABELS
 
 def _write_csv(path: Path, rows: list[dict]) -> None:
@@ -170,3 +171,31 @@ def _sensitivity(records: dict, runs=RUNS) -> list[dict]:
     return rows
 
 
+
+
+NOISE_COLUMNS = [("method", "Method"), ("scale", "noise ×"), ("status", "status")] + [
+    (k, f"{h} {lab}") for c, lab in zip(CHANNELS, ("x", "y", "ψ"))
+    for k, h in ((f"iae_{c}", "IAE"), (f"change_{c}", "vs no noise [%]"))]
+
+
+def _noise_scale(records: dict) -> list[dict]:
+    """IAE of the paper's controllers without noise and with the Remark 6 noise ×1, ×3, ×10."""
+    rows = []
+    for ctrl in PAPER_CONTROLLERS:
+        clean = records.get(ctrl)
+        names = [(0.0, ctrl), (1.0, f"{ctrl}+noise")] + [
+            (k, f"{ctrl}+noise-x{k:g}") for k in NOISE_SCALES]
+        for scale, name in names:
+            rec = records.get(name)
+            if rec is None:
+                continue
+            row = {"run": name, "method": LABELS.get(ctrl, ctrl), "scale": scale,
+                   "status": rec["status"]}
+            for i, c in enumerate(CHANNELS):
+                v = _num(rec["iae"][i])
+                b = _num(clean["iae"][i]) if clean else float("nan")
+                row[f"iae_{c}"] = v
+                row[f"change_{c}"] = 100 * (v / b - 1) if math.isfinite(v) and \
+                    math.isfinite(b) else float("nan")
+            rows.append(row)
+    return rows
