@@ -42,6 +42,8 @@ X_ESO = 0           # (9) x1_hat, x2_hat, x3_hat, eq. (10)
 X_MHAT = 9          # (3) diag M_hat, eq. (38)
 X_CHI = 12          # (3) chi, eq. (41)
 X_WC = 15           # (N) critic weights, eq. (28); actor weights follow at X_WC + N
+# after the actor weights: (N) workspace for phi(s) of the current sample, not state; kept in
+# x so the per-sample hot path allocates nothing
 
 
 @njit(cache=True, inline="always")
@@ -57,7 +59,7 @@ def proposed_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
     """One sample of the proposed law; see :class:`ProposedController`.
 
     Written with scalar 3-vectors and one pass per neuron so the hot path
-    allocates a single (N,) array and calls no BLAS.
+    allocates nothing (phi lives in the workspace tail of ``x``) and calls no BLAS.
     """
     n = int(p[P_N])
     wc0 = X_WC
@@ -90,7 +92,7 @@ def proposed_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
 
     # pass 1: phi_j and G W_a, G W_c with G = d phi^T / d s (3 x N), Gaussian RBFs
     w2 = p[P_WIDTH] * p[P_WIDTH]
-    phi = np.empty(n)
+    phi = x[X_WC + 2 * n:X_WC + 3 * n]   # workspace, overwritten every sample
     ga0 = ga1 = ga2 = 0.0
     gc0 = gc1 = gc2 = 0.0
     wcphi = 0.0
@@ -369,7 +371,7 @@ class ProposedController(Controller):
     def initial_state(self, eta, nu) -> np.ndarray:
         """ESO per ``eso_init`` with f_hat = 0; M_hat(0), chi(0) = 0, W(0)."""
         n = self.basis.size
-        x = np.zeros(X_WC + 2 * n)
+        x = np.zeros(X_WC + 3 * n)   # the last n entries are workspace
         if self.eso_init == "measured":
             x[0:3] = eta
             omega = np.empty(3)

@@ -17,7 +17,11 @@ class ReferenceSample:
 
     def stacked(self) -> np.ndarray:
         """Shape (n, 9): ``[eta_d, eta_d_dot, eta_d_ddot]``, the layout of the compiled loop."""
-        return np.ascontiguousarray(np.hstack([self.eta_d, self.eta_d_dot, self.eta_d_ddot]))
+        out = np.empty((self.eta_d.shape[0], 9))
+        out[:, 0:3] = self.eta_d
+        out[:, 3:6] = self.eta_d_dot
+        out[:, 6:9] = self.eta_d_ddot
+        return out
 
 
 class Reference:
@@ -33,19 +37,3 @@ class Reference:
         """Evaluate at one time; returns three arrays of shape (3,)."""
         r = self.evaluate(np.array([float(t)]))
         return r.eta_d[0], r.eta_d_dot[0], r.eta_d_ddot[0]
-
-
-def tangent_heading(xd, yd, xdd, ydd, xddd, yddd):
-    """Heading of the path tangent psi = atan2(y', x') and its two derivatives.
-
-    Uses the closed forms psi' = (x'y'' - y'x'') / (x'^2 + y'^2) and its derivative,
-    so the reference stays analytic.
-    """
-    psi = np.arctan2(yd, xd)
-    num = xd * ydd - yd * xdd
-    den = xd * xd + yd * yd
-    psi_dot = num / den
-    num_dot = xd * yddd - yd * xddd
-    den_dot = 2.0 * (xd * xdd + yd * ydd)
-    psi_ddot = (num_dot * den - num * den_dot) / (den * den)
-    return psi, psi_dot, psi_ddot

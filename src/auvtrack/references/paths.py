@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validation import ConfigError, scalar
-from .base import Reference, ReferenceSample, tangent_heading
+from .base import Reference, ReferenceSample
 
 
 @dataclass(frozen=True)
@@ -41,15 +41,16 @@ class SineReference(Reference):
     def evaluate(self, t) -> ReferenceSample:
         t = np.asarray(t, dtype=np.float64)
         a, w, u = self.amplitude, 1.0 / self.period, self.speed
-        x = u * t
-        y = a * np.sin(w * t)
-        xd = np.full_like(t, u)
-        yd = a * w * np.cos(w * t)
+        sn, cs = np.sin(w * t), np.cos(w * t)
         zero = np.zeros_like(t)
-        ydd = -a * w * w * np.sin(w * t)
-        yddd = -a * w ** 3 * np.cos(w * t)
-        psi, psi_d, psi_dd = tangent_heading(xd, yd, zero, ydd, zero, yddd)
-        return ReferenceSample(np.stack([x, y, psi], 1), np.stack([xd, yd, psi_d], 1),
+        y, yd, ydd = a * sn, a * w * cs, -a * w * w * sn
+        # psi_d = atan(y'/x') with x' = speed > 0; q = y'/speed and its two derivatives
+        q, qd, qdd = yd / u, ydd / u, -a * w ** 3 * cs / u
+        den = 1.0 + q * q
+        psi_d = qd / den
+        psi_dd = (qdd * den - 2.0 * q * qd * qd) / (den * den)
+        return ReferenceSample(np.stack([u * t, y, np.arctan(q)], 1),
+                               np.stack([np.full_like(t, u), yd, psi_d], 1),
                                np.stack([zero, ydd, psi_dd], 1))
 
 

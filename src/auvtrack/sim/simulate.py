@@ -85,11 +85,12 @@ def simulate(scenario, *, progress: Callable[[float], None] | None = None,
     p = ctrl.params_vector()
     x = ctrl.initial_state(eta + noise[0, :3], nu + noise[0, 3:])
     tau_max = np.asarray(scenario.tau_max, dtype=np.float64)
-    out_eta = np.full((n_rec, 3), np.nan)
-    out_nu = np.full((n_rec, 3), np.nan)
-    out_tau_cmd = np.full((n_rec, 3), np.nan)
-    out_tau = np.full((n_rec, 3), np.nan)
-    out_diag = np.full((n_rec, N_DIAG), np.nan)
+    # every row is written by the loop, up to where a run stops (see the divergence branch)
+    out_eta = np.empty((n_rec, 3))
+    out_nu = np.empty((n_rec, 3))
+    out_tau_cmd = np.empty((n_rec, 3))
+    out_tau = np.empty((n_rec, 3))
+    out_diag = np.empty((n_rec, N_DIAG))
     tau_cmd = np.zeros(3)
     tau = np.zeros(3)
     diag = np.full(N_DIAG, np.nan)
@@ -124,10 +125,15 @@ def simulate(scenario, *, progress: Callable[[float], None] | None = None,
                        f"{scenario.divergence_bound:g} at t = {t_stop:.3f} s")
         state = "diverged"
         if rec_idx[rows - 1] == k:
+            # the loop stopped before recording step k: its state, and no input or diagnostics
             out_eta[rows - 1] = eta
             out_nu[rows - 1] = nu
+            for arr in (out_tau_cmd, out_tau, out_diag):
+                arr[rows - 1] = np.nan
     sl = slice(0, rows)
-    rec = rec_idx[:rows]
+    # a slice (a view) when the records are evenly spaced, else the index array
+    rec = slice(0, (rows - 1) * record_every + 1, record_every) \
+        if np.all(rec_idx[:rows] % record_every == 0) else rec_idx[:rows]
     d = out_diag[sl]
     return Result(
         t=t_grid[rec], eta=out_eta[sl], nu=out_nu[sl], eta_d=ref[rec, 0:3],
