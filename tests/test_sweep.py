@@ -90,3 +90,14 @@ def test_cli_sweep(tmp_path, capsys):
         "simulation.duration,controller.feedback_gain,runs,ok,iae_x_n,iae_x_mean")
     assert main(["sweep", "--set", "controller.nope=1", "--out", str(tmp_path)]) == 2
     assert "controller.nope" in capsys.readouterr().err
+
+
+def test_any_executor_can_run_the_cases():
+    """The cluster path: run_sweep takes any concurrent.futures.Executor (e.g. dask's)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    grid = {"controller.feedback_gain": [5.0, 6.0]}
+    serial = run_sweep(BASE, grid=grid, workers=1)
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        other = run_sweep(BASE, grid=grid, executor=pool)
+    assert [r["iae0_x"] for r in other.rows] == [r["iae0_x"] for r in serial.rows]
