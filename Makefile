@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 OUT    ?= results
 LINTED := src tests benchmarks examples
 
-.PHONY: setup reproduce run test test-fast test-lowest lint bench clean clean-cache
+.PHONY: setup reproduce run test test-fast test-lowest lint bench bench-sweep clean clean-cache
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -45,6 +45,9 @@ lint: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_loop.py
+
+bench-sweep: $(STAMP)
+	$(PY) benchmarks/bench_sweep.py
 
 clean-cache:
 	rm -rf $${XDG_CACHE_HOME:-$$HOME/.cache}/auvtrack

@@ -252,9 +252,10 @@ def test_a_signal_says_what_finished_and_resume_finishes(tmp_path, sig, code):
     from proc_tools import alive, children, wait_for
 
     cfg = tmp_path / "noise.toml"
-    cfg.write_text("[simulation]\nduration = 20.0\n[sensor_noise]\nenabled = true\n")
+    # 400 cases of 90 s: long enough (about 15 s on 2 cores) to be caught mid-sweep
+    cfg.write_text("[simulation]\nduration = 90.0\n[sensor_noise]\nenabled = true\n")
     out = tmp_path / "out"
-    args = ["sweep", str(cfg), "--seeds", "0-99", "-j", "2", "--out", str(out)]
+    args = ["sweep", str(cfg), "--seeds", "0-399", "-j", "2", "--out", str(out)]
     # its own session: SIGINT goes to the whole group, as Ctrl-C in a terminal does
     proc = _cli(*args, start_new_session=True)
     jsonl = out / "cases.jsonl"
@@ -267,14 +268,14 @@ def test_a_signal_says_what_finished_and_resume_finishes(tmp_path, sig, code):
     err = proc.communicate(timeout=60)[1]
     assert proc.returncode == code, err
     match = re.search(
-        rf"interrupted by {sig}: (\d+) of 100 cases finished, recorded in "
+        rf"interrupted by {sig}: (\d+) of 400 cases finished, recorded in "
         rf".*cases.jsonl; to finish, run the same command again with --resume",
         err,
     )
     assert match, err
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
-    assert len(_lines(jsonl)) == int(match.group(1)) < 100
+    assert len(_lines(jsonl)) == int(match.group(1)) < 400
     assert wait_for(lambda: not [k for k in kids if alive(k)], 30)
     done = _cli(*args, "--resume", "-j", "2")
     assert done.communicate(timeout=600)[1].count("\n") == 0 and done.returncode == 0
-    assert sorted(json.loads(x)["case"] for x in _lines(jsonl)) == list(range(100))
+    assert sorted(json.loads(x)["case"] for x in _lines(jsonl)) == list(range(400))

@@ -44,15 +44,19 @@ def _workers(pid):
 
 @pytest.mark.slow
 def test_sigkill_of_the_main_process_leaves_no_worker(tmp_path):
-    """Issue 10, finding 3: workers and the resource tracker outlived a killed sweep."""
-    proc = _sweep(tmp_path / "out")
+    """Issue 10, finding 3: workers and the resource tracker outlived a killed sweep.
+
+    A local sweep now runs its cases on threads of its own process (simulate_batch): it
+    starts no worker process, and after SIGKILL nothing of it is left."""
+    out = tmp_path / "out"
+    proc = _sweep(out)
     try:
-        procs = wait_for(lambda: len(_workers(proc.pid)) >= 3 and _workers(proc.pid), 120)
-        assert procs, "the sweep did not start its workers and resource tracker"
+        assert wait_for(lambda: (out / "sweep.json").exists(), 300), "the sweep did not start"
+        procs = children(proc.pid)
+        assert not _workers(proc.pid), "a local sweep started worker processes"
     finally:
         proc.send_signal(signal.SIGKILL)
         proc.wait()
-    # a worker inside compiled code or idle on its queue; either way it must go
     survivors = wait_for(lambda: not [p for p in procs if alive(p)], 30)
     left = [p for p in procs if alive(p)]
     for p in left:  # do not leave them to the next test either

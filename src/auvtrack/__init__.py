@@ -16,11 +16,12 @@ from .actuators import Saturation
 from .io import write_run
 from .scenarios import Scenario
 from .sensors import SensorNoise
-from .sim import Plant, Result, simulate
+from .sim import BatchResult, Plant, Result, simulate, simulate_batch
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "BatchResult",
     "ConfigError",
     "Plant",
     "Result",
@@ -35,6 +36,7 @@ __all__ = [
     "references",
     "scenarios",
     "simulate",
+    "simulate_batch",
     "vehicles",
     "write_run",
 ]

@@ -433,7 +433,19 @@ def sweep(
         "case finishes, and summary.csv.",
     ),
     workers: int | None = typer.Option(
-        None, "--workers", "-j", min=1, help="Worker processes (default: all CPUs)."
+        None,
+        "--workers",
+        "-j",
+        min=1,
+        help="Threads running the cases, many cases per compiled call (default: all CPUs).",
+    ),
+    scheduler: str | None = typer.Option(
+        None,
+        "--scheduler",
+        metavar="ADDRESS|local:N",
+        help="Run the cases on a Dask cluster: the address of a running `dask scheduler` "
+        "(tcp://host:8786), or local:N to start a local cluster of N worker processes. "
+        'Needs pip install "auvtrack[dask]".',
     ),
     resume: bool = typer.Option(
         False,
@@ -502,6 +514,7 @@ def sweep(
             seeds=seed_list,
             out=folder,
             workers=workers,
+            scheduler=scheduler,
             resume=resume,
             progress=lambda k, n: bar(k / n),
             note=lambda line: stderr.print(f"auvtrack: {line}", markup=False, soft_wrap=True),

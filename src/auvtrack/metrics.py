@@ -87,7 +87,9 @@ def control_energy(res, t0: float = 0.0) -> float:
 def saturation_fraction(res, t0: float = 0.0, *, tol: float = 1e-9) -> np.ndarray:
     """Fraction of samples in [t0, end] where each channel's command exceeds its limit; (3,)."""
     _, m = _window(res, t0)
-    return np.mean(np.abs(res.tau_cmd[m] - res.tau[m]) > tol, axis=0)
+    # eq. (2)'s output: the applied input, unless actuator dynamics lag behind it
+    tau_sat = res.environment.get("tau_sat", res.tau) if res.environment else res.tau
+    return np.mean(np.abs(res.tau_cmd[m] - tau_sat[m]) > tol, axis=0)
 
 
 _AXES = (("x", "m"), ("y", "m"), ("psi", "rad"))
@@ -140,7 +142,8 @@ def summary(res, t0: float = 10.0) -> dict:
     """Every metric of this module as a flat dict of floats (keys like ``iae_x``).
 
     Every key is always there (same columns for every run); metrics from ``t0``
-    are NaN when the run ends before ``t0``, and all metrics are NaN for a run
+    are NaN when the run ends before ``t0`` or leaves fewer than two samples after it
+    (a run that diverged just after ``t0``), and all metrics are NaN for a run
     with fewer than two samples. :data:`UNITS` and :data:`DESCRIPTIONS` explain
     every key (``energy`` is :func:`control_energy` from 0, ``z_final`` the last
     sample of :func:`comprehensive_error`).
@@ -156,7 +159,7 @@ def summary(res, t0: float = 10.0) -> dict:
     out["z_final"] = float("nan")
     if len(res.t) < 2:
         return out
-    if res.t[-1] > t0:
+    if res.t[-1] > t0 and np.count_nonzero(res.t >= t0 - 1e-12) >= 2:
         for name, fn in windowed:
             for label, v in zip(("x", "y", "psi"), fn(res, t0), strict=True):
                 out[f"{name}_{label}"] = float(v)

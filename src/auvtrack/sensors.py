@@ -142,6 +142,26 @@ class SensorNoise:
         out[~((t > self.start) & (t < self.stop))] = 0.0
         return out
 
+    def sample_window(self, t: np.ndarray, rng: np.random.Generator, *,
+                      controller_period: float | None = None) -> tuple[int, np.ndarray]:
+        """The noise where it is on, for increasing times ``t`` (n,).
+
+        Returns ``(k0, rows)``: the first index with start < t < stop and the rows (m, 6)
+        of :meth:`sample` from there to the window's end (``sample`` is zero elsewhere);
+        ``(0, (0, 6))`` when no time is inside. For the default white noise the draws stop
+        at the window's end (the generator fills rows in time order, so the rows are
+        those of the full draw), which saves most of the sampling of a long run.
+        """
+        t = np.asarray(t, dtype=np.float64)
+        on = np.flatnonzero((t > self.start) & (t < self.stop))
+        if on.size == 0:
+            return 0, np.zeros((0, 6))
+        k0, k1 = int(on[0]), int(on[-1]) + 1
+        if self.period(controller_period) is None and self.correlation_time == 0.0:
+            return k0, rng.standard_normal((k1, 6))[k0:] * self.std
+        full = self.sample(t, rng, controller_period=controller_period)
+        return k0, np.ascontiguousarray(full[k0:k1])
+
     def stream(
         self, rng: np.random.Generator, *, controller_period: float | None = None
     ) -> NoiseStream:

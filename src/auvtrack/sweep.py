@@ -2,17 +2,16 @@
 
 A sweep is a base config (a TOML table, as for ``auvtrack run``) plus a grid of
 overrides given by dotted key (``"controller.feedback_gain": [4, 6, 8]``) and a
-list of seeds. Every case is validated before the first one runs. Each case
-runs in a worker process and only its metrics come back; each finished case is
-appended at once to ``cases.jsonl`` (and ``cases.csv``) in the output folder
+list of seeds. Every case is validated before the first one runs. The cases run
+through :mod:`auvtrack.engines`: on one machine, many cases per compiled call on every
+core (:func:`~auvtrack.sim.simulate_batch`, metrics summed in the loop, no time series
+kept); on a Dask cluster with ``scheduler=``; or on any ``concurrent.futures.Executor``.
+Each finished case is appended at once to ``cases.jsonl`` (and ``cases.csv``) in the output folder
 (:class:`~auvtrack.io.CaseLog`), so an interrupted sweep loses nothing and
 ``resume=True`` skips what is done. A case that diverges is recorded with its
 status and time; the sweep goes on. The output folder is locked for the whole
-sweep (:class:`~auvtrack.io.FolderLock`), and the workers die with the main
-process (:mod:`auvtrack._workers`).
-
-On one machine the workers are local processes. For a cluster, pass any
-``concurrent.futures.Executor``, e.g. ``dask.distributed.Client(...).get_executor()``.
+sweep (:class:`~auvtrack.io.FolderLock`). Local cases run on threads of this process, so
+nothing outlives it; the processes of an Executor's pool die with it (:mod:`auvtrack._workers`).
 """
 
 from __future__ import annotations
@@ -25,40 +24,16 @@ import operator
 import os
 import tomllib
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import Executor, as_completed
+from concurrent.futures import Executor
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ._validation import ConfigError
-from ._workers import Interrupted, process_pool, stop_pool, terminate_on_signals
+from ._workers import Interrupted, terminate_on_signals
 from .io import CaseLog, FolderLock, is_final, write_json
 
-METRIC_COLUMNS = (
-    "iae_x",
-    "iae_y",
-    "iae_psi",
-    "iae0_x",
-    "iae0_y",
-    "iae0_psi",
-    "ise_x",
-    "ise_y",
-    "ise_psi",
-    "itae_x",
-    "itae_y",
-    "itae_psi",
-    "rms_x",
-    "rms_y",
-    "rms_psi",
-    "peak_x",
-    "peak_y",
-    "peak_psi",
-    "energy",
-    "saturated_x",
-    "saturated_y",
-    "saturated_psi",
-    "z_final",
-)
+from .sim.accumulate import METRICS as METRIC_COLUMNS
 
 
 def parse_value(text: str):
@@ -228,18 +203,11 @@ def expand(
 
 
 def run_case(config: dict) -> dict:
-    """Simulate one config and return its metrics (runs in a worker process)."""
-    from . import metrics
-    from .config import build_scenario, parse_config
-    from .sim import simulate
+    """Simulate one config and return its outcome: status, t_stop, message and metrics
+    (summed in the loop at every step, as for every case of a sweep)."""
+    from .engines import run_configs
 
-    cfg = parse_config(config)
-    res = simulate(build_scenario(cfg))
-    t0 = cfg.metrics.t0
-    assert t0 is not None  # parse_config resolves metrics.t0
-    out = metrics.summary(res, t0)
-    out["message"] = res.message
-    return out
+    return run_configs([config])[0]
 
 
 def _row(case: Case, outcome: dict) -> dict:
@@ -378,6 +346,7 @@ def run_sweep(
     out: Path | str | None = None,
     workers: int | None = None,
     executor: Executor | None = None,
+    scheduler=None,
     resume: bool = False,
     progress: Callable[[int, int], None] | None = None,
     note: Callable[[str], None] | None = None,
@@ -398,10 +367,14 @@ def run_sweep(
         cases finish, and ``sweep.json`` (the definition). The folder is locked
         for the whole sweep: a second writer gets :class:`~auvtrack.io.FolderInUse`.
     workers : int, optional
-        Local worker processes; default the number of CPUs. 1 runs in this process.
-        The workers die with this process, even on SIGKILL (:mod:`auvtrack._workers`).
+        Threads of this process that run the cases (many per compiled call); default the
+        number of CPUs. With ``executor``, how many batches it runs at once.
     executor : concurrent.futures.Executor, optional
-        Use this instead of local processes (e.g. a dask cluster's executor).
+        Send batches of cases to this executor instead (e.g. a process pool).
+    scheduler : str or distributed.Client, optional
+        Send batches of cases to a Dask cluster: a scheduler address
+        (``tcp://host:8786``), ``"local:N"`` (a LocalCluster of N worker processes for
+        trying it) or a ``distributed.Client``. Needs ``auvtrack[dask]``.
     resume : bool
         Skip the cases already in ``out/cases.jsonl``. The log is cleaned first
         (a torn last line and duplicate rows removed, :class:`~auvtrack.io.CaseLog`),
@@ -424,8 +397,10 @@ def run_sweep(
     SweepInterrupted
         SIGINT or SIGTERM: the finished cases are recorded; resume to finish.
     SweepAborted
-        The worker processes died.
+        The processes of an ``executor``'s pool died.
     """
+    if scheduler is not None and executor is not None:
+        raise ConfigError("scheduler: give either scheduler or executor, not both")
     cases = expand(base, grid, seeds, max_cases=max_cases)
     n_workers = workers if workers is not None else (os.cpu_count() or 1)
     if isinstance(n_workers, bool) or not isinstance(n_workers, int) or n_workers < 1:
@@ -463,6 +438,7 @@ def run_sweep(
             todo,
             record,
             executor,
+            scheduler,
             n_workers,
             lambda sig: SweepInterrupted(sig, len(rows), len(cases), out),
         )
@@ -481,46 +457,31 @@ def _run_cases(
     todo: list[Case],
     record: Callable[[Case, dict], None],
     executor: Executor | None,
+    scheduler,
     n_workers: int,
     interrupted: Callable[[str], BaseException],
 ) -> None:
-    """Run ``todo`` here or in a pool, calling ``record`` as each finishes; an interruption
-    stops the pool's workers and raises ``interrupted(signal name)``."""
-    pool = None
-    own = executor is None and not (n_workers == 1 or len(todo) <= 1)
+    """Run ``todo`` on an engine of :mod:`auvtrack.engines`, calling ``record`` as each
+    finishes; an interruption raises ``interrupted(signal name)``."""
+    from . import engines
+
     try:
         with terminate_on_signals():
-            if executor is None and not own:
-                for case in todo:
-                    record(case, _safe_run(case.config))
-                return
-            pool = executor or process_pool(n_workers)
-            futures = {pool.submit(_safe_run, c.config): c for c in todo}
-            try:
-                for fut in as_completed(futures):
-                    record(futures[fut], fut.result())
-            except BrokenProcessPool:
-                raise SweepAborted(
-                    "the worker processes died (killed, or out of memory); "
-                    "the finished cases are recorded, run again with --resume "
-                    "to finish"
-                ) from None
+            if scheduler is not None:
+                engines.run_dask(todo, scheduler, on_result=record)
+            elif executor is not None:
+                try:
+                    engines.run_executor(todo, executor, on_result=record, slots=n_workers)
+                except BrokenProcessPool:
+                    raise SweepAborted(
+                        "the worker processes died (killed, or out of "
+                        "memory); the finished cases are recorded, run again "
+                        "with --resume to finish"
+                    ) from None
+            else:
+                engines.run_local(todo, threads=n_workers, on_result=record)
     except KeyboardInterrupt as exc:
-        if own and pool is not None:
-            stop_pool(pool)
-            pool = None
         raise interrupted(getattr(exc, "signal_name", "SIGINT")) from None
-    finally:
-        if own and pool is not None:
-            pool.shutdown(cancel_futures=True)
-
-
-def _safe_run(config: dict) -> dict:
-    """run_case, with an unexpected error recorded as the case's status instead of raised."""
-    try:
-        return run_case(config)
-    except Exception as exc:  # noqa: BLE001 - a sweep records and goes on
-        return {"status": "error", "message": f"{type(exc).__name__}: {exc}"}
 
 
 def repair(out: Path | str) -> list[str]:

@@ -15,7 +15,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import scipy.linalg
 from numba import njit
 
 from .._numerics import inertial_velocity, wrap_angle
@@ -227,6 +226,8 @@ def riccati_gains(position_weight, velocity_weight, control_weight):
     b = np.vstack([zero, eye])
     q = np.diag(np.concatenate([position_weight, velocity_weight]))
     r = np.diag(control_weight)
+    import scipy.linalg  # here, not at import: it costs every process ~0.15 s that never needs it
+
     pm = scipy.linalg.solve_continuous_are(a, b, q, r)
     pm = 0.5 * (pm + pm.T)
     k = np.linalg.solve(r, b.T @ pm)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -14,6 +14,19 @@ class ReferenceSample:
     eta_d: np.ndarray
     eta_d_dot: np.ndarray
     eta_d_ddot: np.ndarray
+    _block: np.ndarray | None = field(default=None, repr=False, compare=False)
+
+    @classmethod
+    def from_columns(cls, n: int, columns) -> "ReferenceSample":
+        """Fill the loop's (n, 9) layout column by column (arrays (n,) or scalars) and view it.
+
+        The three arrays are views of one block, which :meth:`stacked` returns without a
+        copy: a reference evaluated on a long grid is written once.
+        """
+        block = np.empty((n, 9))
+        for j, col in enumerate(columns):
+            block[:, j] = col
+        return cls(block[:, 0:3], block[:, 3:6], block[:, 6:9], block)
 
     @classmethod
     def planar(cls, pos, vel, acc, psi, psi_dot, psi_ddot) -> ReferenceSample:
@@ -33,7 +46,13 @@ class ReferenceSample:
         )
 
     def stacked(self) -> np.ndarray:
-        """Shape (n, 9): ``[eta_d, eta_d_dot, eta_d_ddot]``, the layout of the compiled loop."""
+        """Shape (n, 9): ``[eta_d, eta_d_dot, eta_d_ddot]``, the layout of the compiled loop.
+
+        The block itself (shared with the three arrays) for a sample made by
+        :meth:`from_columns`, else a new array.
+        """
+        if self._block is not None:
+            return self._block
         out = np.empty((self.eta_d.shape[0], 9))
         out[:, 0:3] = self.eta_d
         out[:, 3:6] = self.eta_d_dot

@@ -42,18 +42,15 @@ class SineReference(Reference):
         t = np.asarray(t, dtype=np.float64)
         a, w, u = self.amplitude, 1.0 / self.period, self.speed
         sn, cs = np.sin(w * t), np.cos(w * t)
-        zero = np.zeros_like(t)
         y, yd, ydd = a * sn, a * w * cs, -a * w * w * sn
         # psi_d = atan(y'/x') with x' = speed > 0; q = y'/speed and its two derivatives
         q, qd, qdd = yd / u, ydd / u, -a * w**3 * cs / u
         den = 1.0 + q * q
         psi_d = qd / den
         psi_dd = (qdd * den - 2.0 * q * qd * qd) / (den * den)
-        return ReferenceSample(
-            np.stack([u * t, y, np.arctan(q)], 1),
-            np.stack([np.full_like(t, u), yd, psi_d], 1),
-            np.stack([zero, ydd, psi_dd], 1),
-        )
+        # written straight into the loop's layout: the paper's run evaluates 90,001 times
+        return ReferenceSample.from_columns(t.shape[0], (u * t, y, np.arctan(q), u, yd, psi_d,
+                                                         0.0, ydd, psi_dd))
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,6 @@ import os
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.interpolate import make_smoothing_spline
 
 from .._validation import ConfigError
 from .base import Reference, ReferenceSample
@@ -126,6 +125,10 @@ def _fit(path: str, lam: float | None):
     t, eta = read_track(path)
     eta[:, 2] = np.unwrap(eta[:, 2])
     t_rel = t - t[0]
+    # imported here: scipy.interpolate costs every process ~0.4 s at import, and most never
+    # read a track
+    from scipy.interpolate import make_smoothing_spline
+
     splines = [make_smoothing_spline(t_rel, eta[:, i], lam=lam) for i in range(3)]
     fits = tuple((s, s.derivative(1), s.derivative(2)) for s in splines)
     return fits, float(t_rel[-1]), float(t[0])

@@ -1,7 +1,8 @@
 """Closed-loop simulation."""
 
+from .batch import BatchResult, simulate_batch
 from .plant import Plant
 from .result import Result
 from .simulate import simulate
 
-__all__ = ["Plant", "Result", "simulate"]
+__all__ = ["BatchResult", "Plant", "Result", "simulate", "simulate_batch"]

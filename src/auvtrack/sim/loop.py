@@ -8,6 +8,10 @@ controller's kernel and whose global ``plant_step`` is the plant's RK4 step
 (numba's cache index is keyed by module and name). A new vehicle model or
 environment is a new plant kernel and needs no edit here. Staleness across edits
 is handled by :mod:`auvtrack._jit_cache`.
+
+The global ``ACCUMULATE`` is a compile-time flag of each copy: the metric-summing copy
+(``compiled_loop(kernel, plant_kernel, accumulate=True)``) adds every step's sample to the
+running vector ``acc`` of :mod:`auvtrack.sim.accumulate`; the plain copy has no such code.
 """
 
 from __future__ import annotations
@@ -19,11 +23,14 @@ from numba import njit
 
 from .._jit_cache import kernel_tag
 from ..actuators import saturate
+from .accumulate import accumulate
 from .integrators import rk4_for
 
 STATUS_RUNNING = 0
 STATUS_NONFINITE = 1
 STATUS_BOUND = 2
+
+ACCUMULATE = False  # compile-time flag, rebound per copy by compiled_loop()
 
 
 def controller_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):  # pragma: no cover
@@ -61,12 +68,14 @@ def _closed_loop_template(
     out_tau,
     out_diag,
     out_extra,
+    acc,
 ):
     """Run steps k_begin .. k_end - 1; step k samples at t = k h, then integrates.
 
     ``pp`` and ``xp`` are the plant's parameters and state (``xp[0:3] = eta``,
     ``xp[3:6] = nu``, then the plant's own states, recorded in ``out_extra``); ``w``
-    its exogenous input rows, one per step (a single row when constant).
+    its exogenous input rows, one per step (a single row when constant); ``acc`` the
+    running metrics vector (summed into only by the accumulating copy).
 
     Returns ``(status, k)``: status 0 when the chunk finished, else the step where
     the run stopped (1 non-finite, 2 beyond ``bound``).
@@ -92,6 +101,8 @@ def _closed_loop_template(
             for i in range(3):
                 if not math.isfinite(tau_cmd[i]):
                     return STATUS_NONFINITE, k
+        if ACCUMULATE:
+            accumulate(acc, t, xp, ref[k], tau_cmd, tau)
         if k % record_every == 0 or k == n_steps:
             # the last step is always recorded, in the last row
             j = k // record_every if k % record_every == 0 else out_eta.shape[0] - 1
@@ -117,6 +128,19 @@ def _closed_loop_template(
     return STATUS_RUNNING, k_end
 
 
+LOOP_ARGS = _closed_loop_template.__code__.co_varnames[: _closed_loop_template.__code__.co_argcount]
+"""The loop's argument names in order, for callers that build its arguments by name."""
+
+
+def stop_message(status: int, t_stop: float, bound: float) -> str:
+    """Why a run stopped, from the loop's status; empty when it finished."""
+    if status == STATUS_RUNNING:
+        return ""
+    if status == STATUS_NONFINITE:
+        return f"non-finite state, weights or input at t = {t_stop:.3f} s"
+    return f"tracking error or velocity beyond divergence_bound = {bound:g} at t = {t_stop:.3f} s"
+
+
 _LOOPS: dict = {}
 
 
@@ -126,19 +150,22 @@ def _label(fn) -> str:
     return f"{py.__module__.replace('.', '_')}_{py.__name__}{kernel_tag(py)}"
 
 
-def compiled_loop(kernel, plant_kernel):
+def compiled_loop(kernel, plant_kernel, *, accumulate: bool = False):
     """The closed loop specialised to a controller ``kernel`` and a ``plant_kernel``.
 
     ``plant_kernel`` is the triple (load, rates, project) of numba dispatchers of
-    :mod:`auvtrack.sim.integrators`. Compiled once per pair (and cached on disk).
+    :mod:`auvtrack.sim.integrators`. Compiled once per pair and flag (and cached on
+    disk); ``accumulate=True`` gives the copy that sums the metrics into ``acc``.
     """
-    key = (id(kernel),) + tuple(id(f) for f in plant_kernel)
+    key = (id(kernel), bool(accumulate)) + tuple(id(f) for f in plant_kernel)
     if key not in _LOOPS:
         name = f"closed_loop_{_label(kernel)}__{_label(plant_kernel[1])}"
+        name += "_acc" if accumulate else ""
         tmpl = _closed_loop_template
         glb = dict(tmpl.__globals__)
         glb["controller_step"] = kernel
         glb["plant_step"] = rk4_for(plant_kernel)
+        glb["ACCUMULATE"] = bool(accumulate)
         fn = types.FunctionType(tmpl.__code__, glb, name, tmpl.__defaults__)
         fn.__qualname__ = name
         fn.__module__ = tmpl.__module__

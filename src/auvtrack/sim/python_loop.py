@@ -70,10 +70,10 @@ def _hold_for(plant_kernel):
 
 def simulate_python(scenario) -> Result:
     """Run ``scenario`` whose controller has a Python ``step`` (see module docstring)."""
-    from .simulate import _steps
+    from .inputs import step_counts
 
     h = scenario.time_step
-    n, every = _steps(scenario)
+    n, every = step_counts(scenario)
     t_grid = np.arange(n + 1) * h
     ref = scenario.reference.evaluate(t_grid).stacked()
     rng = np.random.default_rng(scenario.seed)

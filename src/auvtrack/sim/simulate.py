@@ -7,18 +7,23 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .._validation import ConfigError, array, packed, steps
+from .._validation import ConfigError, steps
 from ..controllers.base import check_diag_buffer, diag_buffer, diagnostic_slices
 from ..environment.series import environment_series
-from .loop import STATUS_NONFINITE, compiled_loop
+from .inputs import (
+    controller_start,
+    full_noise,
+    noise_window,
+    plant_start,
+    record_steps,
+    reference_grid,
+    step_counts,
+    time_grid,
+)
+from .loop import LOOP_ARGS, compiled_loop, stop_message
 from .result import Result
 
-
-def _steps(scenario) -> tuple[int, int]:
-    h = scenario.time_step
-    n = int(round(scenario.duration / h))
-    every = int(round(scenario.controller.sample_time / h))
-    return n, max(every, 1)
+_NO_ACC = np.zeros(0)  # the plain loop copy never touches its metrics vector
 
 
 _BYTES_PER_STEP = (9 + 6 + 1 + 5) * 8  # reference, noise, time grid and plant input rows
@@ -97,124 +102,87 @@ def simulate(
 
         return simulate_python(scenario)
     h = scenario.time_step
-    n, control_every = _steps(scenario)
+    n, control_every = step_counts(scenario)
     record_every = scenario.record_every
     ctrl = scenario.controller
     n_diag = ctrl.n_diagnostics
-    signals = type(ctrl).diagnostic_signals()
-    # recorded steps: every record_every-th, and always the last one
     check_run_size(scenario.duration, h, record_every, n_diag=n_diag)
-    rec_idx = np.arange(0, n + 1, record_every)
-    if rec_idx[-1] != n:
-        rec_idx = np.append(rec_idx, n)
+    rec_idx = record_steps(n, record_every)
     n_rec = rec_idx.size
-    t_grid = np.arange(n + 1) * h
-    # what a user's reference, noise model or controller returns is checked before the
-    # compiled loop indexes it
-    ref = array(
-        f"reference ({scenario.reference.name}).evaluate(t)",
-        scenario.reference.evaluate(t_grid).stacked(),
-        (n + 1, 9),
-    )
-    rng = np.random.default_rng(scenario.seed)
-    if scenario.sensor_noise is not None:
-        noise = array(
-            "sensor_noise.sample(t)",
-            scenario.sensor_noise.sample(
-                t_grid, rng, controller_period=scenario.controller.sample_time
-            ),
-            (n + 1, 6),
-        )
-    else:
-        noise = np.zeros((1, 6))
-    eta = np.array(scenario.initial_position, dtype=np.float64)
-    nu = np.array(scenario.initial_velocity, dtype=np.float64)
-    p = packed(f"{type(ctrl).__name__}.params_vector()", ctrl.params_vector())
-    x = packed(
-        f"{type(ctrl).__name__}.initial_state()",
-        ctrl.initial_state(eta + noise[0, :3], nu + noise[0, 3:]),
-    )
+    t_grid = time_grid(n, h)
+    # what a user's reference, noise model or controller returns is checked (in
+    # sim/inputs.py) before the compiled loop indexes it
+    ref = reference_grid(scenario, t_grid)
+    noise = full_noise(n, *noise_window(scenario, t_grid))
     model = scenario.plant_model()
-    pp = packed("plant_model.params", model.params, allow_inf=True)  # inf: no rate limit
-    xp = packed("plant_model.initial_state()", model.initial_state(eta, nu))
-    # one input row per step, and one more for the environment series of the last record;
-    # a single row when the inputs are constant
-    w = np.asarray(model.inputs(scenario.seed).take(n + 1))
-    w_rows = 1 if w.shape[:1] == (1,) else n + 1
-    w = array("plant_model.inputs().take(n + 1)", w, (w_rows, w.shape[-1] if w.ndim == 2 else 0))
-    tau_max = np.asarray(scenario.tau_max, dtype=np.float64)
-    # every row is written by the loop, up to where a run stops (see the divergence branch)
-    out_eta = np.empty((n_rec, 3))
-    out_nu = np.empty((n_rec, 3))
-    out_tau_cmd = np.empty((n_rec, 3))
-    out_tau = np.empty((n_rec, 3))
-    out_diag = np.empty((n_rec, n_diag))  # the signals the controller declares
-    out_extra = np.empty((n_rec, xp.shape[0] - 6))  # the plant's own states
-    tau_cmd = np.zeros(3)
-    tau = np.zeros(3)
-    diag = diag_buffer(n_diag)  # n_diag entries, then a sentinel tail that must stay
-    meas = np.zeros((2, 3))
+    pp, xp, w = plant_start(scenario, model, n)
+    p, x = controller_start(scenario, xp[0:3], xp[3:6], noise[0])
+    a = dict(
+        pp=pp,
+        w=w,
+        p=p,
+        x=x,
+        ref=ref,
+        noise=noise,
+        tau_max=np.asarray(scenario.tau_max, dtype=np.float64),
+        h=h,
+        control_every=control_every,
+        record_every=record_every,
+        bound=scenario.divergence_bound,
+        xp=xp,
+        tau_cmd=np.zeros(3),
+        tau=np.zeros(3),
+        diag=diag_buffer(n_diag),  # n_diag entries, then a sentinel tail that must stay
+        meas=np.zeros((2, 3)),
+        acc=_NO_ACC,
+    )
+    # every row is written by the loop, up to where a run stops (see build_result)
+    for name in ("out_eta", "out_nu", "out_tau_cmd", "out_tau"):
+        a[name] = np.empty((n_rec, 3))
+    a["out_diag"] = np.empty((n_rec, n_diag))  # the signals the controller declares
+    a["out_extra"] = np.empty((n_rec, xp.shape[0] - 6))  # the plant's own states
     loop = compiled_loop(type(ctrl).kernel, model.kernel)
 
     chunk = n + 1 if progress is None else max(int(chunk_seconds / h), 1)
     status, k = 0, 0
     k_begin = 0
     while k_begin <= n:
-        k_end = min(k_begin + chunk, n + 1)
-        status, k = loop(
-            pp,
-            w,
-            p,
-            x,
-            ref,
-            noise,
-            tau_max,
-            h,
-            control_every,
-            record_every,
-            scenario.divergence_bound,
-            k_begin,
-            k_end,
-            xp,
-            tau_cmd,
-            tau,
-            diag,
-            meas,
-            out_eta,
-            out_nu,
-            out_tau_cmd,
-            out_tau,
-            out_diag,
-            out_extra,
-        )
+        a["k_begin"], a["k_end"] = k_begin, min(k_begin + chunk, n + 1)
+        status, k = loop(*[a[name] for name in LOOP_ARGS])
         if progress is not None:
             progress(min(k / n if n else 1.0, 1.0))
         if status != 0:
             break
-        k_begin = k_end
-    check_diag_buffer(diag, type(ctrl))
+        k_begin = a["k_end"]
+    check_diag_buffer(a["diag"], type(ctrl))
+    return build_result(scenario, model, status, k, rec_idx, t_grid, ref, w, xp, a)
 
+
+def build_result(scenario, model, status, k, rec_idx, t_grid, ref, w, xp, out) -> Result:
+    """The Result of a finished loop: status, and its records cut where the run stopped.
+
+    ``status``, ``k`` as returned by the loop; ``xp`` the plant state it ended in; ``out``
+    maps ``out_eta``, ``out_nu``, ``out_tau_cmd``, ``out_tau``, ``out_diag``, ``out_extra``
+    to the records as the loop filled them (rows of ``rec_idx``).
+    """
+    h = scenario.time_step
+    n = t_grid.shape[0] - 1
+    record_every = scenario.record_every
+    ctrl = scenario.controller
+    out_eta, out_nu, out_extra = out["out_eta"], out["out_nu"], out["out_extra"]
     if status == 0:
-        rows, state, message, t_stop = n_rec, "ok", "", n * h
+        rows, t_stop = rec_idx.size, n * h
     else:
         t_stop = k * h
         rows = int(np.searchsorted(rec_idx, k, side="right"))
         # the state reached at the stop is the last row, even between records
-        if status == STATUS_NONFINITE:
-            message = f"non-finite state, weights or input at t = {t_stop:.3f} s"
-        else:
-            message = (
-                f"tracking error or velocity beyond divergence_bound = "
-                f"{scenario.divergence_bound:g} at t = {t_stop:.3f} s"
-            )
-        state = "diverged"
         if rec_idx[rows - 1] == k:
             # the loop stopped before recording step k: its state, and no input or diagnostics
             out_eta[rows - 1] = xp[0:3]
             out_nu[rows - 1] = xp[3:6]
             out_extra[rows - 1] = xp[6:]
-            for arr in (out_tau_cmd, out_tau, out_diag):
-                arr[rows - 1] = np.nan
+            for name in ("out_tau_cmd", "out_tau", "out_diag"):
+                out[name][rows - 1] = np.nan
     sl = slice(0, rows)
     # a slice (a view) when the records are evenly spaced, else the index array
     rec = (
@@ -222,10 +190,10 @@ def simulate(
         if np.all(rec_idx[:rows] % record_every == 0)
         else rec_idx[:rows]
     )
-    d = out_diag[sl]
+    d = out["out_diag"][sl]
     diagnostics = {k: d[:, v] for k, v in diagnostic_slices(type(ctrl).diagnostics).items()}
     environment, tau_applied = environment_series(
-        model, w, rec_idx[:rows], out_eta[sl], out_tau[sl], out_extra[sl]
+        model, w, rec_idx[:rows], out_eta[sl], out["out_tau"][sl], out_extra[sl]
     )
     return Result(
         t=t_grid[rec],
@@ -234,12 +202,12 @@ def simulate(
         eta_d=ref[rec, 0:3],
         eta_d_dot=ref[rec, 3:6],
         eta_d_ddot=ref[rec, 6:9],
-        tau_cmd=out_tau_cmd[sl],
+        tau_cmd=out["out_tau_cmd"][sl],
         tau=tau_applied,
         diagnostics=diagnostics,
-        diagnostic_info={sig.name: sig for sig in signals},
-        status=state,
-        message=message,
+        diagnostic_info={sig.name: sig for sig in type(ctrl).diagnostic_signals()},
+        status="ok" if status == 0 else "diverged",
+        message=stop_message(status, t_stop, scenario.divergence_bound),
         t_stop=t_stop,
         seed=scenario.seed,
         controller=ctrl.name,

@@ -1,0 +1,191 @@
+"""Tracking metrics summed inside the compiled loop, without keeping the time series.
+
+A case that only needs its metrics (a sweep row) would otherwise record 31 signals at
+every step and integrate them afterwards in numpy (:func:`auvtrack.metrics.summary`).
+Here the loop adds each step's sample to a small running vector instead: the same
+trapezoidal rule on the same samples (every plant step, i.e. ``record_every = 1``), the
+same window ``t >= t0`` and the same NaN rules, so :func:`finish` gives the metrics of
+``metrics.summary(simulate(scenario), t0)`` to round-off (the sums run in time order,
+numpy's ``trapezoid`` sums pairwise).
+
+The running vector ``acc`` (float64, length :data:`N_ACC`) has its inputs ``acc[A_T0] = t0``
+and ``acc[A_ACT:A_ACT + 3]`` (where the applied input is read) set by
+:func:`new_accumulator`; everything else is the loop's.
+
+The applied input of eq. (2) is the saturated command ``tau``, except on a channel with
+actuator dynamics, where it is the actuator's state in the plant state vector: the sample
+reads it at the index given for that channel (``Result.tau`` reads the same state).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .._numerics import wrap_angle
+
+# --- layout of the running vector --------------------------------------------------
+A_T0 = 0  # start of the windowed metrics [s] (input)
+A_N = 1  # samples seen
+A_NWIN = 2  # samples seen with t >= t0
+A_TPREV = 3  # time of the previous sample [s]
+A_TWIN0 = 4  # time of the first sample in the window [s]
+A_TLAST = 5  # time of the last sample [s]
+A_PREV = 6  # (10) previous sample: |e| (3), e^2 (3), t |e| (3), ||tau||^2
+A_IAE = 16  # (3) integral of |e| over the window, eq. (48)
+A_ISE = 19  # (3) integral of e^2 over the window
+A_ITAE = 22  # (3) integral of t |e| over the window
+A_PEAK = 25  # (3) max |e| over the window
+A_IAE0 = 28  # (3) integral of |e| from t = 0
+A_ENERGY = 31  # integral of ||tau||^2 from t = 0
+A_SAT = 32  # (3) samples where |tau_cmd - tau| > SAT_TOL
+A_ELAST = 35  # (3) e of the last sample
+A_ACT = 38  # (3) plant-state index of each channel's applied input, -1: tau (input)
+N_ACC = 41
+
+SAT_TOL = 1e-9  # as metrics.saturation_fraction
+WINDOW_SLACK = 1e-12  # as metrics._window: a sample at t0 - 1e-12 is inside
+
+METRICS = (
+    "iae_x",
+    "iae_y",
+    "iae_psi",
+    "iae0_x",
+    "iae0_y",
+    "iae0_psi",
+    "ise_x",
+    "ise_y",
+    "ise_psi",
+    "itae_x",
+    "itae_y",
+    "itae_psi",
+    "rms_x",
+    "rms_y",
+    "rms_psi",
+    "peak_x",
+    "peak_y",
+    "peak_psi",
+    "energy",
+    "saturated_x",
+    "saturated_y",
+    "saturated_psi",
+    "z_final",
+)
+"""The metrics :func:`finish` returns, in this order (the columns of a sweep row)."""
+N_METRICS = len(METRICS)
+
+
+def new_accumulator(t0: float, applied_index=(-1, -1, -1)) -> np.ndarray:
+    """An empty running vector for metrics windowed from ``t0`` [s].
+
+    ``applied_index`` (3,): per channel the index of the applied input in the plant state
+    (an actuator state), or -1 where the saturated command acts directly.
+    """
+    acc = np.zeros(N_ACC)
+    acc[A_T0] = t0
+    acc[A_PEAK : A_PEAK + 3] = -np.inf
+    acc[A_ACT : A_ACT + 3] = applied_index
+    return acc
+
+
+@njit(cache=True, inline="always")
+def _max_nan(a, b):
+    """max(a, b) that keeps a NaN once seen, as numpy's max does."""
+    if math.isnan(a) or math.isnan(b):
+        return math.nan
+    return a if a >= b else b
+
+
+@njit(cache=True, inline="always")
+def _applied(acc, i, xp, tau):
+    """The applied input of channel i: the actuator state, or the saturated command."""
+    j = int(acc[A_ACT + i])
+    return tau[i] if j < 0 else xp[j]
+
+
+@njit(cache=True, inline="always")
+def accumulate(acc, t, xp, ref_k, tau_cmd, tau):
+    """Add the sample at time ``t`` [s]: plant state ``xp`` (``xp[0:3]`` the pose),
+    reference row ``ref_k`` (9,) and commands ``tau_cmd``, ``tau`` (3,), the saturated
+    one (NaN at a stop, as the Result's last row)."""
+    e0 = xp[0] - ref_k[0]
+    e1 = xp[1] - ref_k[1]
+    e2 = wrap_angle(xp[2] - ref_k[2])  # eq. (3), yaw wrapped as Result.eta_e
+    a0, a1, a2 = abs(e0), abs(e1), abs(e2)
+    u0, u1, u2 = _applied(acc, 0, xp, tau), _applied(acc, 1, xp, tau), _applied(acc, 2, xp, tau)
+    en = u0 * u0 + u1 * u1 + u2 * u2
+    first = acc[A_N] == 0.0
+    inside = t >= acc[A_T0] - WINDOW_SLACK
+    p = A_PREV
+    if not first:
+        # trapezoid on the interval [t_prev, t], as numpy.trapezoid: d * (y0 + y1) / 2
+        d = t - acc[A_TPREV]
+        acc[A_IAE0] += d * (acc[p] + a0) / 2.0
+        acc[A_IAE0 + 1] += d * (acc[p + 1] + a1) / 2.0
+        acc[A_IAE0 + 2] += d * (acc[p + 2] + a2) / 2.0
+        acc[A_ENERGY] += d * (acc[p + 9] + en) / 2.0
+        if inside and acc[A_NWIN] > 0.0:
+            acc[A_IAE] += d * (acc[p] + a0) / 2.0
+            acc[A_IAE + 1] += d * (acc[p + 1] + a1) / 2.0
+            acc[A_IAE + 2] += d * (acc[p + 2] + a2) / 2.0
+            acc[A_ISE] += d * (acc[p + 3] + e0 * e0) / 2.0
+            acc[A_ISE + 1] += d * (acc[p + 4] + e1 * e1) / 2.0
+            acc[A_ISE + 2] += d * (acc[p + 5] + e2 * e2) / 2.0
+            acc[A_ITAE] += d * (acc[p + 6] + t * a0) / 2.0
+            acc[A_ITAE + 1] += d * (acc[p + 7] + t * a1) / 2.0
+            acc[A_ITAE + 2] += d * (acc[p + 8] + t * a2) / 2.0
+    if inside:
+        if acc[A_NWIN] == 0.0:
+            acc[A_TWIN0] = t
+        acc[A_NWIN] += 1.0
+        acc[A_PEAK] = _max_nan(acc[A_PEAK], a0)
+        acc[A_PEAK + 1] = _max_nan(acc[A_PEAK + 1], a1)
+        acc[A_PEAK + 2] = _max_nan(acc[A_PEAK + 2], a2)
+    for i in range(3):
+        if abs(tau_cmd[i] - tau[i]) > SAT_TOL:  # the command beyond its limit, eq. (2)
+            acc[A_SAT + i] += 1.0
+    acc[p], acc[p + 1], acc[p + 2] = a0, a1, a2
+    acc[p + 3], acc[p + 4], acc[p + 5] = e0 * e0, e1 * e1, e2 * e2
+    acc[p + 6], acc[p + 7], acc[p + 8] = t * a0, t * a1, t * a2
+    acc[p + 9] = en
+    acc[A_ELAST], acc[A_ELAST + 1], acc[A_ELAST + 2] = e0, e1, e2
+    acc[A_N] += 1.0
+    acc[A_TPREV] = t
+    acc[A_TLAST] = t
+
+
+@njit(cache=True)
+def finish_into(acc, out):
+    """The metrics of :data:`METRICS` from a running vector, into ``out`` (N_METRICS,).
+
+    The rules of :func:`auvtrack.metrics.summary`: everything NaN with fewer than two
+    samples; the windowed metrics (iae, ise, itae, rms, peak) NaN unless the run goes past
+    t0 with at least two samples in the window.
+    """
+    out[:] = math.nan
+    n = acc[A_N]
+    if n < 2.0:
+        return
+    if acc[A_TLAST] > acc[A_T0] and acc[A_NWIN] >= 2.0:
+        span = acc[A_TLAST] - acc[A_TWIN0]
+        for i in range(3):
+            out[0 + i] = acc[A_IAE + i]
+            out[6 + i] = acc[A_ISE + i]
+            out[9 + i] = acc[A_ITAE + i]
+            out[12 + i] = math.sqrt(acc[A_ISE + i] / span)
+            out[15 + i] = acc[A_PEAK + i]
+    for i in range(3):
+        out[3 + i] = acc[A_IAE0 + i]
+        out[19 + i] = acc[A_SAT + i] / n
+    out[18] = acc[A_ENERGY]
+    e0, e1, e2 = acc[A_ELAST], acc[A_ELAST + 1], acc[A_ELAST + 2]
+    out[22] = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
+
+
+def finish(acc: np.ndarray) -> dict:
+    """The metrics of a running vector as a dict keyed by :data:`METRICS` (floats)."""
+    out = np.empty(N_METRICS)
+    finish_into(acc, out)
+    return dict(zip(METRICS, out.tolist(), strict=True))

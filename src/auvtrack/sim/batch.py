@@ -1,0 +1,649 @@
+"""simulate_batch(scenarios) -> BatchResult: many cases in one compiled call, on threads.
+
+Each controller kind gets two compiled copies of :func:`_batch_template` (numba caches
+by module and name, as for the loop): a ``parallel=True`` one whose ``prange`` hands the
+cases to numba's threads, and a serial one for ``threads=1`` (no threading layer, so
+several Python threads, e.g. a Dask worker's, may call it at once; both are ``nogil``).
+Every case runs start to end on one thread through the metric-summing copy of the same
+closed loop that :func:`~auvtrack.sim.simulate` runs, on the same inputs
+(:mod:`auvtrack.sim.inputs`), so a case's trajectory is bit-identical to ``simulate()``'s
+and nothing depends on how many threads there are.
+
+Cases have parameter and state vectors of different lengths (e.g. ``n_neurons``) and
+runs of different lengths; all per-case vectors are packed end to end into one flat
+array each, with offsets (``p[p_off[i]:p_off[i + 1]]`` is case i's). Equal references
+on the same grid are evaluated once and shared.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import types
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numba
+import numpy as np
+from numba import njit, prange
+
+from .._validation import ConfigError
+from ..controllers.base import check_diag_buffer, diag_buffer
+from .accumulate import METRICS, N_ACC, N_METRICS, accumulate, finish_into, new_accumulator
+from .inputs import (
+    applied_index,
+    controller_start,
+    noise_window,
+    plant_start,
+    record_steps,
+    reference_grid,
+    step_counts,
+    time_grid,
+)
+from .integrators import _label
+from .loop import compiled_loop, stop_message
+from .simulate import build_result
+
+
+def closed_loop(*args):  # pragma: no cover
+    """Placeholder name; each compiled copy of the case function binds it to a loop."""
+    raise RuntimeError("the case template is not meant to be called directly")
+
+
+def run_case(*args):  # pragma: no cover
+    """Placeholder name; each compiled copy of the batch binds it to a case function."""
+    raise RuntimeError("the batch template is not meant to be called directly")
+
+
+def _case_template(
+    i,
+    pp,
+    pp_off,
+    w,
+    w_off,
+    p,
+    p_off,
+    x,
+    x_off,
+    xp,
+    xp_off,
+    ref,
+    ref_off,
+    noise,
+    noise_off,
+    noise_k0,
+    n_steps,
+    h,
+    control_every,
+    record_every,
+    bound,
+    tau_max,
+    rec_off,
+    out_eta,
+    out_nu,
+    out_tau_cmd,
+    out_tau,
+    out_diag,
+    out_extra,
+    diag_all,
+    acc,
+    status,
+    k_stop,
+    done,
+):
+    """Run case ``i`` of the packed inputs to its end; write its outputs in row ``i``.
+
+    Its plant state ``xp[xp_off[i]:xp_off[i + 1]]`` is advanced in place: at the end it
+    holds the state the case stopped in.
+    """
+    n = n_steps[i]
+    ref_i = ref[ref_off[i] : ref_off[i] + n + 1]
+    m = noise_off[i + 1] - noise_off[i]
+    if m > 0:
+        # the loop's layout: a row per step, zero outside the window
+        nz = np.zeros((n + 1, 6))
+        k0 = noise_k0[i]
+        nz[k0 : k0 + m] = noise[noise_off[i] : noise_off[i + 1]]
+    else:
+        nz = np.zeros((1, 6))
+    xp_i = xp[xp_off[i] : xp_off[i + 1]]
+    tau_cmd = np.zeros(3)
+    tau = np.zeros(3)
+    meas = np.zeros((2, 3))
+    r0, r1 = rec_off[i], rec_off[i + 1]
+    st, k = closed_loop(
+        pp[pp_off[i] : pp_off[i + 1]],
+        w[w_off[i] : w_off[i + 1]],
+        p[p_off[i] : p_off[i + 1]],
+        x[x_off[i] : x_off[i + 1]],
+        ref_i,
+        nz,
+        tau_max[i],
+        h[i],
+        control_every[i],
+        record_every[i],
+        bound[i],
+        0,
+        n + 1,
+        xp_i,
+        tau_cmd,
+        tau,
+        diag_all[i],  # the declared entries, then the sentinel tail (diag_buffer)
+        meas,
+        out_eta[r0:r1],
+        out_nu[r0:r1],
+        out_tau_cmd[r0:r1],
+        out_tau[r0:r1],
+        out_diag[r0:r1],
+        out_extra[r0:r1],
+        acc[i],
+    )
+    if st != 0:
+        # the stop sample: the state reached, no input (as the Result's last row)
+        nan3 = np.full(3, np.nan)
+        accumulate(acc[i], k * h[i], xp_i, ref_i[k], nan3, nan3)
+    status[i] = st
+    k_stop[i] = k
+    done[i] = 1
+
+
+def _batch_template(
+    order,
+    pp,
+    pp_off,
+    w,
+    w_off,
+    p,
+    p_off,
+    x,
+    x_off,
+    xp,
+    xp_off,
+    ref,
+    ref_off,
+    noise,
+    noise_off,
+    noise_k0,
+    n_steps,
+    h,
+    control_every,
+    record_every,
+    bound,
+    tau_max,
+    rec_off,
+    out_eta,
+    out_nu,
+    out_tau_cmd,
+    out_tau,
+    out_diag,
+    out_extra,
+    diag_all,
+    acc,
+    status,
+    k_stop,
+    done,
+):
+    """Every case of ``order``; in the parallel copy each iteration is one thread's case."""
+    for j in prange(order.shape[0]):
+        run_case(
+            order[j],
+            pp,
+            pp_off,
+            w,
+            w_off,
+            p,
+            p_off,
+            x,
+            x_off,
+            xp,
+            xp_off,
+            ref,
+            ref_off,
+            noise,
+            noise_off,
+            noise_k0,
+            n_steps,
+            h,
+            control_every,
+            record_every,
+            bound,
+            tau_max,
+            rec_off,
+            out_eta,
+            out_nu,
+            out_tau_cmd,
+            out_tau,
+            out_diag,
+            out_extra,
+            diag_all,
+            acc,
+            status,
+            k_stop,
+            done,
+        )
+
+
+_ARGS = _batch_template.__code__.co_varnames[1 : _batch_template.__code__.co_argcount]
+"""The packed arrays the batch takes after ``order``, by name (see :class:`_Packed`)."""
+
+
+def _copy(template, name, glb_extra, **jit):
+    glb = dict(template.__globals__)
+    glb.update(glb_extra)
+    fn = types.FunctionType(template.__code__, glb, name, template.__defaults__)
+    fn.__qualname__ = name
+    fn.__module__ = template.__module__
+    fn.__doc__ = template.__doc__
+    return njit(cache=True, nogil=True, **jit)(fn)
+
+
+_BATCHES: dict = {}
+
+
+def compiled_batch(kernel, plant_kernel, *, parallel: bool):
+    """The batch of a controller ``kernel`` and a ``plant_kernel`` (numba dispatchers, as
+    :func:`~auvtrack.sim.loop.compiled_loop` takes them): the parallel or the serial copy."""
+    key = (id(kernel), parallel) + tuple(id(f) for f in plant_kernel)
+    if key not in _BATCHES:
+        stem = f"{_label(kernel)}__{_label(plant_kernel[1])}"
+        loop = compiled_loop(kernel, plant_kernel, accumulate=True)
+        case = _copy(_case_template, f"batch_case_{stem}", {"closed_loop": loop})
+        name = f"batch_{stem}" + ("_parallel" if parallel else "_serial")
+        batch = _copy(_batch_template, name, {"run_case": case}, parallel=parallel)
+        # keep the kernels alive with the copy, so their ids are never reused for another key
+        _BATCHES[key] = (kernel, plant_kernel, batch)
+    return _BATCHES[key][2]
+
+
+@dataclass
+class BatchResult:
+    """Per-case outcome of :func:`simulate_batch`, in the order of the scenarios.
+
+    Attributes
+    ----------
+    status : list of str
+        "ok" or "diverged" per case.
+    message : list of str
+        Why a case stopped, empty when ok.
+    t_stop : (N,) ndarray
+        Time each case stopped [s] (its duration when ok).
+    metrics : (N, len(METRICS)) ndarray
+        The metrics of :data:`auvtrack.sim.accumulate.METRICS` per case, summed at every
+        plant step (the values of ``metrics.summary`` on a record with ``record_every = 1``).
+    columns : tuple of str
+        Names of the ``metrics`` columns.
+    results : list of Result or None
+        Each case's :class:`Result` (its ``record_every``) when ``record=True``, else None.
+    """
+
+    status: list
+    message: list
+    t_stop: np.ndarray
+    metrics: np.ndarray
+    columns: tuple = METRICS
+    results: list | None = None
+
+    def __len__(self) -> int:
+        return len(self.status)
+
+    def row(self, i: int) -> dict:
+        """Case ``i`` as a flat dict: status, t_stop, message and every metric (floats)."""
+        return _row(self.status[i], self.t_stop[i], self.message[i], self.metrics[i])
+
+    def rows(self) -> list[dict]:
+        """:meth:`row` of every case."""
+        return [self.row(i) for i in range(len(self))]
+
+
+def _row(status: str, t_stop: float, message: str, metrics: np.ndarray) -> dict:
+    """One case as a flat dict: status, t_stop, message and every metric (floats)."""
+    return {
+        "status": status,
+        "t_stop": float(t_stop),
+        "message": message,
+        **dict(zip(METRICS, metrics.tolist(), strict=True)),
+    }
+
+
+_RECORDS = ("out_eta", "out_nu", "out_tau_cmd", "out_tau", "out_diag", "out_extra")
+
+
+@dataclass
+class _Packed:
+    """A group of cases of one (controller kernel, plant kernel) pair, packed for one call."""
+
+    index: list  # positions of the cases in the caller's list
+    arrays: dict = field(default_factory=dict)
+    grids: list = field(default_factory=list)  # per case: (t_grid, ref) it shares
+    models: list = field(default_factory=list)  # per case: its PlantModel
+    inputs: list = field(default_factory=list)  # per case: its plant input rows w
+    rec_idx: list = field(default_factory=list)  # per case, when recording
+
+
+def _offsets(lengths) -> np.ndarray:
+    off = np.zeros(len(lengths) + 1, dtype=np.int64)
+    np.cumsum(lengths, out=off[1:])
+    return off
+
+
+def _noise_windows(scenarios, index, grids, threads: int) -> list:
+    """noise_window of every case; on several threads when asked (numpy draws without
+    the GIL), as this serial part comes before the compiled call."""
+    jobs = [(scenarios[i], g[0]) for i, g in zip(index, grids, strict=True)]
+    noisy = sum(sc.sensor_noise is not None for sc, _ in jobs)
+    if threads > 1 and noisy > 1:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            return list(pool.map(lambda job: noise_window(*job), jobs))
+    return [noise_window(*job) for job in jobs]
+
+
+def _pack(scenarios, index, models, t0s, record: bool, threads: int = 1) -> _Packed:
+    """Evaluate every case's inputs (as simulate() does) and pack them end to end."""
+    pk = _Packed(index=list(index))
+    refs: dict = {}
+    ref_blocks, ref_total, ref_offs = [], 0, []
+    for i in index:
+        sc = scenarios[i]
+        n, _ = step_counts(sc)
+        h = sc.time_step
+        key = (sc.reference, h, n)
+        try:
+            hit = refs.get(key)
+        except TypeError:  # an unhashable reference: evaluate it for this case alone
+            hit, key = None, None
+        if hit is None:
+            t_grid = time_grid(n, h)
+            ref = reference_grid(sc, t_grid)
+            hit = (t_grid, ref, ref_total)
+            ref_blocks.append(ref)
+            ref_total += ref.shape[0]
+            if key is not None:
+                refs[key] = hit
+        pk.grids.append(hit[:2])
+        ref_offs.append(hit[2])
+    windows = _noise_windows(scenarios, index, pk.grids, threads)
+    cols: dict = {name: [] for name in ("pp", "w", "p", "x", "xp", "noise", "acc")}
+    scal: dict = {name: [] for name in ("noise_k0", "n_steps", "h", "control_every")}
+    scal.update(record_every=[], bound=[], tau_max=[])
+    rec_len = []
+    for pos, i in enumerate(index):
+        sc = scenarios[i]
+        n, ce = step_counts(sc)
+        k0, rows = windows[pos]
+        noise0 = rows[0] if (rows.shape[0] and k0 == 0) else np.zeros(6)
+        model = models[i]
+        pp, xp, w = plant_start(sc, model, n)
+        p, x = controller_start(sc, xp[0:3], xp[3:6], noise0)
+        pk.models.append(model)
+        pk.inputs.append(w)
+        for name, value in (("pp", pp), ("w", w), ("p", p), ("x", x), ("xp", xp)):
+            cols[name].append(value)
+        cols["noise"].append(rows)
+        cols["acc"].append(new_accumulator(t0s[i], applied_index(model)))
+        scal["noise_k0"].append(k0)
+        scal["n_steps"].append(n)
+        scal["h"].append(sc.time_step)
+        scal["control_every"].append(ce)
+        if record:
+            ri = record_steps(n, sc.record_every)
+            pk.rec_idx.append(ri)
+            scal["record_every"].append(sc.record_every)
+            rec_len.append(ri.size)
+        else:
+            # nothing kept but step 0 and the last step (two rows, never read)
+            scal["record_every"].append(n + 1)
+            rec_len.append(2)
+        scal["bound"].append(sc.divergence_bound)
+        scal["tau_max"].append(np.asarray(sc.tau_max, dtype=np.float64))
+    a = pk.arrays
+    for name in ("pp", "p", "x", "xp", "w", "noise"):
+        a[name] = np.ascontiguousarray(np.concatenate(cols[name]))
+        a[name + "_off"] = _offsets([v.shape[0] for v in cols[name]])
+    a["noise"] = a["noise"].reshape(-1, 6)
+    a["ref"], a["ref_off"] = np.concatenate(ref_blocks), np.array(ref_offs, dtype=np.int64)
+    for name in ("noise_k0", "n_steps", "control_every", "record_every"):
+        a[name] = np.array(scal[name], dtype=np.int64)
+    a["h"] = np.array(scal["h"], dtype=np.float64)
+    a["bound"] = np.array(scal["bound"], dtype=np.float64)
+    a["tau_max"] = np.array(scal["tau_max"]).reshape(-1, 3)
+    a["acc"] = np.array(cols["acc"]).reshape(-1, N_ACC)
+    a["rec_off"] = rec_off = _offsets(rec_len)
+    n_rec = int(rec_off[-1])
+    for name in ("out_eta", "out_nu", "out_tau_cmd", "out_tau"):
+        a[name] = np.empty((n_rec, 3))
+    first = scenarios[index[0]]  # one layout per pack (see _group_key)
+    n_diag = first.controller.n_diagnostics
+    a["out_diag"] = np.empty((n_rec, n_diag))
+    a["out_extra"] = np.empty((n_rec, cols["xp"][0].shape[0] - 6))
+    a["diag_all"] = np.array([diag_buffer(n_diag) for _ in index])
+    m = len(pk.index)
+    for name in ("status", "k_stop", "done"):
+        a[name] = np.zeros(m, dtype=np.int64)
+    return pk
+
+
+def _run_packed(
+    kernels, pk: _Packed, threads: int, on_done: Callable[[int], None] | None, poll: float = 0.02
+) -> None:
+    """One compiled call over the packed cases; ``on_done(j)`` as each case finishes."""
+    a = pk.arrays
+    # longest cases first, so the last cases to start are short ones (less idle tail)
+    order = np.argsort(-a["n_steps"], kind="stable").astype(np.int64)
+    fn = compiled_batch(*kernels, parallel=threads > 1)
+    args = [order] + [a[k] for k in _ARGS]
+    error: list = []
+
+    def call():
+        try:
+            if threads > 1:
+                prev, prev_chunk = numba.get_num_threads(), numba.get_parallel_chunksize()
+                numba.set_num_threads(threads)
+                # chunks of one case: a thread that finishes early takes the next case
+                numba.set_parallel_chunksize(1)
+                try:
+                    fn(*args)
+                finally:
+                    numba.set_parallel_chunksize(prev_chunk)
+                    numba.set_num_threads(prev)
+            else:
+                fn(*args)
+        except BaseException as exc:  # noqa: BLE001 - re-raised in the caller's thread
+            error.append(exc)
+
+    if on_done is None:
+        call()
+    else:
+        # the call releases the GIL: report each case as its done flag goes up
+        worker = threading.Thread(target=call, name="auvtrack-batch", daemon=True)
+        worker.start()
+        reported = np.zeros(len(pk.index), dtype=bool)
+        while True:
+            alive = worker.is_alive()
+            new = np.flatnonzero((a["done"] != 0) & ~reported)
+            for j in new:
+                reported[j] = True
+                on_done(int(j))
+            if not alive:
+                break
+            worker.join(poll)
+        for j in np.flatnonzero(~reported):
+            if not error:
+                on_done(int(j))
+    if error:
+        raise error[0]
+
+
+def max_threads() -> int:
+    """The number of threads a batch uses by default (numba's, i.e. the CPUs)."""
+    return int(numba.config.NUMBA_NUM_THREADS)
+
+
+def simulate_batch(
+    scenarios: Sequence,
+    *,
+    threads: int | None = None,
+    record: bool = False,
+    t0: float | Sequence[float] = 10.0,
+    on_case: Callable[[int, dict], None] | None = None,
+) -> BatchResult:
+    """Run many scenarios, one compiled call per controller kind, cases spread over threads.
+
+    Parameters
+    ----------
+    scenarios : sequence of Scenario
+        Any mix of controllers, vehicles, references, durations and noise; the cases of one
+        controller kind share one compiled call. A controller that steps in Python (e.g.
+        a policy, ``python_step``) has no compiled kernel: its cases run one by one through
+        ``simulate()`` in this thread, their metrics from ``metrics.summary`` of the record.
+    threads : int, optional
+        Threads for the cases (each case runs on one thread); default all CPUs numba sees.
+        1 runs the serial copy, which any number of Python threads may call at once.
+    record : bool
+        Keep every case's time series (at its ``record_every``) and return a
+        :class:`Result` per case, bit-identical to ``simulate(scenario)``. Off, a case
+        keeps no series at all, only its metrics.
+    t0 : float or sequence of float
+        Start of the windowed metrics (IAE of eq. 48, ISE, ITAE, RMS, peak) [s], one for
+        all or one per scenario.
+    on_case : callable, optional
+        Called as ``on_case(i, row)`` in the calling thread as each case finishes (in
+        finishing order), with ``row`` as :meth:`BatchResult.row`, so a caller can write
+        results as they come.
+
+    Returns
+    -------
+    BatchResult
+        Status, stop time and metrics per case, in the order of ``scenarios``.
+
+    Raises
+    ------
+    ConfigError
+        On an empty list, a bad ``threads`` or ``t0``, or a batch whose records would not
+        fit in half the memory, before anything runs.
+    """
+    from ..scenarios import Scenario
+
+    scenarios = list(scenarios)
+    if not scenarios:
+        raise ConfigError("scenarios: expected at least one scenario")
+    for i, sc in enumerate(scenarios):
+        if not isinstance(sc, Scenario):
+            raise ConfigError(f"scenarios[{i}]: expected a Scenario, got {type(sc).__name__}")
+    if threads is None:
+        threads = max_threads()
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
+        raise ConfigError(f"threads: expected a positive integer, got {threads!r}")
+    threads = int(min(threads, max_threads()))
+    t0s = [float(t0)] * len(scenarios) if np.ndim(t0) == 0 else [float(v) for v in t0]
+    if len(t0s) != len(scenarios):
+        raise ConfigError(f"t0: expected one value or {len(scenarios)}, got {len(t0s)}")
+    for v in t0s:
+        if not (math.isfinite(v) and v >= 0):
+            raise ConfigError(f"t0: must be finite and non-negative, got {v}")
+    _check_batch_memory(scenarios, record)
+
+    n = len(scenarios)
+    status = [""] * n
+    message = [""] * n
+    t_stop = np.full(n, np.nan)
+    metrics = np.full((n, N_METRICS), np.nan)
+    results = [None] * n if record else None
+    groups: dict = {}
+    python_cases = []
+    models: dict = {}
+    for i, sc in enumerate(scenarios):
+        if getattr(sc.controller, "python_step", False):
+            python_cases.append(i)  # a controller in Python (e.g. a policy): no kernel
+            continue
+        models[i] = model = sc.plant_model()
+        kernel = type(sc.controller).kernel
+        # one compiled call per pair of kernels, with one layout of records
+        key = (id(kernel), *map(id, model.kernel), model.n_state, sc.controller.n_diagnostics)
+        groups.setdefault(key, ((kernel, model.kernel), []))[1].append(i)
+    for i in python_cases:
+        _run_python_case(
+            scenarios[i], t0s[i], i, status, message, t_stop, metrics, results, on_case
+        )
+    for kernels, index in groups.values():
+        pk = _pack(scenarios, index, models, t0s, record, threads)
+        a = pk.arrays
+
+        def finished(j, pk=pk, a=a):
+            i = pk.index[j]
+            sc = scenarios[i]
+            st, k = int(a["status"][j]), int(a["k_stop"][j])
+            t_stop[i] = (k if st else a["n_steps"][j]) * sc.time_step
+            status[i] = "ok" if st == 0 else "diverged"
+            message[i] = stop_message(st, t_stop[i], sc.divergence_bound)
+            check_diag_buffer(a["diag_all"][j], type(sc.controller))
+            finish_into(a["acc"][j], metrics[i])
+            if record:
+                r0, r1 = a["rec_off"][j], a["rec_off"][j + 1]
+                t_grid, ref = pk.grids[j]
+                xp = a["xp"][a["xp_off"][j] : a["xp_off"][j + 1]]
+                out = {name: a[name][r0:r1] for name in _RECORDS}
+                results[i] = build_result(
+                    sc, pk.models[j], st, k, pk.rec_idx[j], t_grid, ref, pk.inputs[j], xp, out
+                )
+            if on_case is not None:
+                on_case(i, _row(status[i], t_stop[i], message[i], metrics[i]))
+
+        _run_packed(kernels, pk, threads, finished if on_case is not None else None)
+        if on_case is None:
+            for j in range(len(pk.index)):
+                finished(j)
+    return BatchResult(
+        status=status, message=message, t_stop=t_stop, metrics=metrics, results=results
+    )
+
+
+def _run_python_case(sc, t0, i, status, message, t_stop, metrics, results, on_case) -> None:
+    """A case whose controller steps in Python: simulate() here, metrics from its record."""
+    from .. import metrics as metrics_mod
+    from .simulate import simulate
+
+    res = simulate(sc)
+    row = metrics_mod.summary(res, t0)
+    status[i], message[i], t_stop[i] = res.status, res.message, res.t_stop
+    metrics[i] = [row[name] for name in METRICS]
+    if results is not None:
+        results[i] = res
+    if on_case is not None:
+        on_case(i, _row(status[i], t_stop[i], message[i], metrics[i]))
+
+
+def _check_batch_memory(scenarios, record: bool) -> None:
+    """Refuse, before allocating, a batch whose references and records would not fit in
+    half the memory (each distinct reference grid counts once)."""
+    import os
+
+    need = 0
+    grids = set()
+    for sc in scenarios:
+        n, _ = step_counts(sc)
+        try:
+            key = (sc.reference, sc.time_step, n)
+            fresh = key not in grids
+            grids.add(key)
+        except TypeError:
+            fresh = True
+        need += fresh * (n + 1) * 10 * 8  # reference (9) and time grid, per step
+        if sc.sensor_noise is not None:
+            need += (n + 1) * 6 * 8  # at most a noise row per step
+        if record:  # eta, nu, tau_cmd, tau and the controller's diagnostics, every row
+            need += (n // sc.record_every + 2) * (4 * 3 + sc.controller.n_diagnostics) * 8
+    try:
+        total = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - non-POSIX
+        total = 16 * 2**30
+    if need > total / 2:
+        raise ConfigError(
+            f"scenarios: {len(scenarios)} cases need {need / 2**30:.1f} GiB, more than half "
+            f"of this machine's {total / 2**30:.0f} GiB; run fewer cases at a time"
+            + (", raise record_every or pass record=False" if record else "")
+        )
+
+
+__all__ = ["BatchResult", "simulate_batch", "compiled_batch", "max_threads"]
