@@ -118,21 +118,21 @@ def main() -> None:
     for n in counts:
         scs = [auvtrack.scenarios.paper(sensor_noise=True, seed=s) for s in range(n)]
 
-        def back_to_back():
+        def back_to_back(scs=scs):
             for c in scs:  # each Result dropped before the next run, as a loop of runs would
                 auvtrack.simulate(c)
 
         jobs = {"back-to-back warm simulate()": back_to_back}
         for threads in sorted({1, cores}):
-            jobs[f"simulate_batch, {threads} thread(s)"] = lambda th=threads: (
+            jobs[f"simulate_batch, {threads} thread(s)"] = lambda th=threads, scs=scs: (
                 auvtrack.simulate_batch(scs, threads=th)
             )
         for threads in sorted({1, cores}):
-            jobs[f"`auvtrack sweep -j {threads}` (fresh process)"] = lambda th=threads: (
+            jobs[f"`auvtrack sweep -j {threads}` (fresh process)"] = lambda th=threads, n=n: (
                 sweep_command(n, th)
             )
             if args.baseline_src:
-                jobs[f"baseline `sweep -j {threads}` (fresh process)"] = lambda th=threads: (
+                jobs[f"baseline `sweep -j {threads}` (fresh process)"] = lambda th=threads, n=n: (
                     sweep_command(n, th, args.baseline_src)
                 )
         rounds = args.rounds or (1 if args.quick or n > 40 else 3)

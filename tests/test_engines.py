@@ -11,7 +11,7 @@ import pytest
 import auvtrack
 from auvtrack import ConfigError, metrics
 from auvtrack.cli import main
-from auvtrack.engines import _batches, run_configs
+from auvtrack.engines import plan_batches, run_configs
 from auvtrack.sweep import METRIC_COLUMNS, run_case, run_sweep
 
 distributed = pytest.importorskip("distributed")
@@ -48,10 +48,10 @@ def test_a_case_that_does_not_build_is_an_error_row_and_the_others_run():
 def test_batches_are_small_and_cover_every_case():
     cases = list(range(103))
     for slots in (1, 2, 64):
-        got = _batches(cases, slots)
+        got = plan_batches(cases, slots)
         assert sum(got, []) == cases
         assert max(len(b) for b in got) <= 16
-    assert len(_batches(cases[:8], 2)) == 8
+    assert len(plan_batches(cases[:8], 2)) == 8
 
 
 def test_dask_cluster_gives_the_local_rows_and_files(tmp_path):
@@ -155,3 +155,27 @@ def test_cli_sweep_on_a_local_cluster(tmp_path):
     a = (tmp_path / "a" / "summary.csv").read_text()
     assert a == (tmp_path / "b" / "summary.csv").read_text()
     assert np.isfinite(float(a.splitlines()[1].split(",")[-1]))
+
+
+def test_a_campaign_on_a_dask_cluster_gives_the_local_rows(tmp_path):
+    from auvtrack.campaign import parse_campaign, run_campaign
+
+    unc = {"mass_scale": {"dist": "uniform", "low": 0.8, "high": 1.2}}
+    spec = parse_campaign(
+        {
+            **BASE,
+            "campaign": {"controllers": ["pid", "backstepping"], "samples": 3},
+            "uncertainty": unc,
+        }
+    )
+    local = run_campaign(spec, workers=2)
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        dask = run_campaign(spec, tmp_path / "dask", scheduler=client)
+    _same_rows(local.rows, dask.rows)
+    assert len((tmp_path / "dask" / "samples.jsonl").read_text().splitlines()) == 6
+    assert len({r["iae_x"] for r in dask.rows}) == 6  # every plant and controller differs

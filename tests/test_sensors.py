@@ -176,14 +176,21 @@ def test_bad_bandwidth(kw, match):
 
 
 @pytest.mark.parametrize("start, stop", [(0.5, 1.5), (0.0, np.inf), (5.0, 6.0), (0.0, 0.0005)])
-@pytest.mark.parametrize("hold, corr", [("step", 0.0), ("controller", 0.0), (0.0035, 0.0),
-                                        ("step", 0.01), (0.002, 0.05)])
+@pytest.mark.parametrize(
+    "hold, corr", [("step", 0.0), ("controller", 0.0), (0.0035, 0.0), ("step", 0.01), (0.002, 0.05)]
+)
 def test_window_draw_is_the_full_draw_cut_to_the_window(start, stop, hold, corr):
     t = np.arange(2001) * 0.001
-    sn = SensorNoise(eta_std=(0.1, 0.2, 0.02), nu_std=(0.01, 0.0, 0.03), start=start, stop=stop,
-                     hold=hold, correlation_time=corr)
+    sn = SensorNoise(
+        eta_std=(0.1, 0.2, 0.02),
+        nu_std=(0.01, 0.0, 0.03),
+        start=start,
+        stop=stop,
+        hold=hold,
+        correlation_time=corr,
+    )
     full = sn.sample(t, np.random.default_rng(7), controller_period=0.005)
     k0, rows = sn.sample_window(t, np.random.default_rng(7), controller_period=0.005)
-    assert np.all(full[:k0] == 0) and np.all(full[k0 + rows.shape[0]:] == 0)
-    np.testing.assert_array_equal(rows, full[k0:k0 + rows.shape[0]])
+    assert np.all(full[:k0] == 0) and np.all(full[k0 + rows.shape[0] :] == 0)
+    np.testing.assert_array_equal(rows, full[k0 : k0 + rows.shape[0]])
     assert rows.shape[0] == np.count_nonzero((t > start) & (t < stop))

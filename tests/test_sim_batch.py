@@ -57,7 +57,7 @@ def test_bit_identical_to_simulate_case_by_case_and_over_threads():
     assert one.status[-1] == "diverged" and set(one.status[:-1]) == {"ok"}
     np.testing.assert_array_equal(one.metrics, two.metrics)
     assert one.status == two.status and one.message == two.message
-    for sc, a, b in zip(scs, one.results, two.results):
+    for sc, a, b in zip(scs, one.results, two.results, strict=True):
         ref = auvtrack.simulate(sc)
         _assert_same_result(ref, a)
         _assert_same_result(ref, b)

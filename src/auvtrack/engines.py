@@ -19,11 +19,13 @@ An outcome is a dict with ``status`` ("ok", "diverged" or "error"), ``t_stop``,
 from __future__ import annotations
 
 import math
-from typing import Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
+from uuid import uuid4
 
 from ._validation import ConfigError
 
-OnResult = Callable[[object, dict], None]
+OnResult = Callable[[Any, dict], None]
 
 
 def _error(exc: BaseException) -> dict:
@@ -105,8 +107,9 @@ def run_local(cases: Sequence, *, threads: int | None, on_result: OnResult) -> N
         )
 
 
-def _batches(cases: list, slots: int, max_size: int = 16) -> list[list]:
-    """Consecutive batches, about four per slot (so a slow or lost one costs little)."""
+def plan_batches(cases: list, slots: int, max_size: int = 16) -> list[list]:
+    """Consecutive batches of at most ``max_size``, about four per slot (so a slow or lost
+    one costs little)."""
     if not cases:
         return []
     size = max(1, min(max_size, math.ceil(len(cases) / (4 * max(slots, 1)))))
@@ -120,7 +123,7 @@ def run_executor(cases: Sequence, executor, *, on_result: OnResult, slots: int =
 
     futures = {
         executor.submit(run_configs, [c.config for c in batch]): batch
-        for batch in _batches(list(cases), slots)
+        for batch in plan_batches(list(cases), slots)
     }
     for fut in as_completed(futures):
         batch = futures[fut]
@@ -130,12 +133,16 @@ def run_executor(cases: Sequence, executor, *, on_result: OnResult, slots: int =
             raise  # the pool is gone: the caller stops (nothing more will come back)
         except Exception as exc:  # noqa: BLE001 - this batch failed; the sweep goes on
             outcomes = [_error(exc)] * len(batch)
-        for case, outcome in zip(batch, outcomes):
+        for case, outcome in zip(batch, outcomes, strict=True):
             on_result(case, outcome)
 
 
-def _client(scheduler):
-    """(client, things to close) for an address, ``local:N`` or a Client given as is."""
+def connect(scheduler):
+    """(client, things to close) for an address, ``local:N`` or a Client given as is.
+
+    Raises :class:`ConfigError` naming ``--scheduler`` when distributed is missing, the
+    text is not an address or ``local:N``, or no scheduler answers at the address.
+    """
     try:
         import distributed
     except ImportError:
@@ -170,12 +177,43 @@ def _client(scheduler):
     return client, [client]
 
 
+def dask_map(fn, batches: Sequence[list], scheduler, *, retries: int = 2):
+    """``fn(batch)`` for every batch on a Dask cluster; ``(batch index, outcomes)`` as each
+    finishes, in finishing order.
+
+    ``fn`` takes a list and returns a list of outcome dicts of the same length (it runs on
+    a worker, so it must be importable there). A batch that raised on every retry, or
+    whose workers died too often (``KilledWorker``), gives ``status = "error"`` outcomes;
+    a batch whose worker died is rerun by the scheduler on another worker first.
+    """
+    from distributed import as_completed
+
+    client, to_close = connect(scheduler)
+    try:
+        futures = {}
+        for b, batch in enumerate(batches):
+            fut = client.submit(
+                fn, list(batch), pure=False, retries=retries, key=f"auvtrack-{b}-{uuid4().hex}"
+            )
+            futures[fut] = b
+        for fut in as_completed(list(futures)):
+            b = futures.pop(fut)
+            try:
+                outcomes = fut.result()
+            except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker after every retry
+                outcomes = [_error(exc)] * len(batches[b])
+            yield b, outcomes
+    finally:
+        for thing in to_close:
+            thing.close()
+
+
 def run_dask(cases: Sequence, scheduler, *, on_result: OnResult, retries: int = 2) -> None:
     """Run sweep cases in batches on a Dask cluster, reporting each batch as it finishes.
 
     Parameters
     ----------
-    cases : sequence of sweep cases (with ``.case_id`` and ``.config``)
+    cases : sequence of sweep cases (with ``.config``)
     scheduler : str or distributed.Client
         ``tcp://host:8786`` (a running ``dask scheduler``), ``local:N`` (a LocalCluster of
         N single-threaded worker processes, closed at the end), or a Client.
@@ -185,33 +223,16 @@ def run_dask(cases: Sequence, scheduler, *, on_result: OnResult, retries: int = 
         Reruns of a batch that raised on a worker. A batch whose worker died is rerun by
         the scheduler anyway (up to its ``allowed-failures``).
     """
-    from distributed import as_completed
-
-    client, to_close = _client(scheduler)
+    client, to_close = connect(scheduler)
     try:
-        slots = max(1, sum(client.nthreads().values()))
-        futures = {}
-        for batch in _batches(list(cases), slots):
-            ids = "-".join(str(c.case_id) for c in batch[:1] + batch[-1:])
-            fut = client.submit(
-                run_configs,
-                [c.config for c in batch],
-                pure=False,
-                retries=retries,
-                key=f"auvtrack-cases-{ids}-{id(batch)}",
-            )
-            futures[fut] = batch
-        for fut in as_completed(list(futures)):
-            batch = futures.pop(fut)
-            try:
-                outcomes = fut.result()
-            except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker after every retry
-                outcomes = [_error(exc)] * len(batch)
-            for case, outcome in zip(batch, outcomes):
+        batches = plan_batches(list(cases), max(1, sum(client.nthreads().values())))
+        configs = [[c.config for c in batch] for batch in batches]
+        for b, outcomes in dask_map(run_configs, configs, client, retries=retries):
+            for case, outcome in zip(batches[b], outcomes, strict=True):
                 on_result(case, outcome)
     finally:
         for thing in to_close:
             thing.close()
 
 
-__all__ = ["run_configs", "run_local", "run_executor", "run_dask"]
+__all__ = ["connect", "dask_map", "run_configs", "run_dask", "run_executor", "run_local"]

@@ -142,8 +142,9 @@ class SensorNoise:
         out[~((t > self.start) & (t < self.stop))] = 0.0
         return out
 
-    def sample_window(self, t: np.ndarray, rng: np.random.Generator, *,
-                      controller_period: float | None = None) -> tuple[int, np.ndarray]:
+    def sample_window(
+        self, t: np.ndarray, rng: np.random.Generator, *, controller_period: float | None = None
+    ) -> tuple[int, np.ndarray]:
         """The noise where it is on, for increasing times ``t`` (n,).
 
         Returns ``(k0, rows)``: the first index with start < t < stop and the rows (m, 6)

@@ -32,7 +32,6 @@ from pathlib import Path
 from ._validation import ConfigError
 from ._workers import Interrupted, terminate_on_signals
 from .io import CaseLog, FolderLock, is_final, write_json
-
 from .sim.accumulate import METRICS as METRIC_COLUMNS
 
 

@@ -137,20 +137,13 @@ def _safe_run(payload: dict) -> dict:
         return {"status": "error", "message": f"{type(exc).__name__}: {exc}"}
 
 
-def _batch_entry():
-    """``auvtrack.sim.simulate_batch`` when this version has it (many cases in one compiled
-    call on threads), else None."""
-    from .. import sim
-
-    return getattr(sim, "simulate_batch", None)
-
-
 class Engine:
-    """Runs case payloads: as compiled batches on threads of this process when the library
-    has ``simulate_batch`` and no case needs Python (a policy controller), else in this
-    process (1 worker) or local worker processes; or on any ``concurrent.futures.Executor``.
-    One engine can serve many batches (a tuner's trials) so workers start, import and load
-    the JIT cache once.
+    """Runs case payloads: as compiled batches on threads of this process
+    (:func:`~auvtrack.sim.simulate_batch`) unless a case needs Python (a policy
+    controller), then in this process (1 worker) or local worker processes; or on any
+    ``concurrent.futures.Executor``; or in batches on a Dask cluster (``scheduler``: an
+    address, ``local:N`` or a ``distributed.Client``). One engine can serve many batches (a
+    tuner's trials) so workers start, import and load the JIT cache once.
     """
 
     def __init__(
@@ -158,12 +151,18 @@ class Engine:
         workers: int | None = None,
         executor: Executor | None = None,
         fn: Callable[[dict], dict] = _safe_run,
+        scheduler=None,
     ):
         n = workers if workers is not None else (os.cpu_count() or 1)
         if isinstance(n, bool) or not isinstance(n, int) or n < 1:
             raise ConfigError(f"workers: expected a positive integer, got {workers!r}")
         self.workers, self.fn = n, fn
         self._executor, self._own = executor, executor is None
+        self._client, self._to_close = None, []
+        if scheduler is not None:
+            from ..engines import connect
+
+            self._client, self._to_close = connect(scheduler)
 
     def __enter__(self):
         return self
@@ -175,10 +174,16 @@ class Engine:
         if self._own and self._executor is not None:
             self._executor.shutdown(cancel_futures=True)
             self._executor = None
+        for thing in self._to_close:
+            thing.close()
+        self._to_close = []
 
     def run(self, payloads: list[dict]) -> Iterator[tuple[int, dict]]:
         """(index, outcome) for each payload, as each finishes."""
-        if self._own and self.fn is _safe_run and _batch_entry() is not None:
+        if self._client is not None:
+            yield from self._run_dask(payloads)
+            return
+        if self._own and self.fn is _safe_run:
             built = self._build(payloads)
             if built is not None:
                 yield from self._run_batch(*built)
@@ -216,10 +221,23 @@ class Engine:
             where.append(i)
         return scenarios, t0s, where, failed
 
+    def _run_dask(self, payloads: list[dict]) -> Iterator[tuple[int, dict]]:
+        """Batches of payloads on the cluster, each run there by :func:`run_payloads`."""
+        from ..engines import dask_map, plan_batches
+
+        assert self._client is not None  # run() comes here only with a client
+        slots = max(1, sum(self._client.nthreads().values()))
+        batches = plan_batches(list(range(len(payloads))), slots)
+        work = [[payloads[i] for i in batch] for batch in batches]
+        for b, outcomes in dask_map(run_payloads, work, self._client):
+            yield from zip(batches[b], outcomes, strict=True)
+
     def _run_batch(self, scenarios, t0s, where, failed) -> Iterator[tuple[int, dict]]:
         """One compiled batch on ``workers`` threads; outcomes as each case finishes."""
         import queue
         import threading
+
+        from ..sim import simulate_batch
 
         yield from failed.items()
         if not scenarios:
@@ -228,7 +246,7 @@ class Engine:
 
         def work():
             try:
-                _batch_entry()(
+                simulate_batch(
                     scenarios,
                     threads=self.workers,
                     t0=t0s,
@@ -246,6 +264,15 @@ class Engine:
             if isinstance(item, BaseException):
                 raise item
             yield item
+
+
+def run_payloads(payloads: list[dict]) -> list[dict]:
+    """The outcome of every payload, in order, run here on one thread (a cluster task)."""
+    out: list = [None] * len(payloads)
+    with Engine(workers=1) as engine:
+        for i, outcome in engine.run(payloads):
+            out[i] = outcome
+    return out
 
 
 def make_row(case: Case, outcome: dict, spec: CampaignSpec) -> dict:
@@ -323,6 +350,7 @@ def run_campaign(
     *,
     workers: int | None = None,
     executor: Executor | None = None,
+    scheduler=None,
     resume: bool = False,
     progress: Callable[[int, int], None] | None = None,
     engine: Engine | None = None,
@@ -336,15 +364,20 @@ def run_campaign(
     out : path, optional
         Folder for ``samples.jsonl`` (the append log) and ``campaign.json``.
     workers : int, optional
-        Local worker processes (default: all CPUs; 1 runs in this process).
+        Threads of the compiled batch (processes for cases that need Python); default all
+        CPUs.
     executor : concurrent.futures.Executor, optional
-        Use it instead of local processes (e.g. a dask cluster's executor).
+        Run the cases one by one on it instead.
+    scheduler : str or distributed.Client, optional
+        Run the cases in batches on a Dask cluster: ``tcp://host:8786``, or ``local:N`` for
+        a local cluster of N worker processes (needs ``auvtrack[dask]``).
     resume : bool
         Keep the finished cases of the same campaign in ``out`` and run the rest.
     progress : callable, optional
         Called with (cases finished, cases total).
     engine : Engine, optional
-        An engine to reuse (its workers stay up); overrides ``workers``/``executor``.
+        An engine to reuse (its workers stay up); overrides ``workers``, ``executor`` and
+        ``scheduler``.
     """
     cases = build_cases(spec)
     done: dict[tuple, dict] = {}
@@ -384,7 +417,7 @@ def run_campaign(
         rows_by_key = dict(done)
         if progress is not None:
             progress(len(rows_by_key), len(cases))
-        eng = engine or Engine(workers, executor)
+        eng = engine or Engine(workers, executor, scheduler=scheduler)
         try:
             for i, outcome in eng.run([c.payload for c in todo]):
                 case = todo[i]

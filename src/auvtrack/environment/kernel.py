@@ -126,12 +126,12 @@ def _current_then_keep(pp, s):
 
 
 def _forced(base, nb: int, project, label: str):
-    from ..sim.integrators import _copy  # here: sim imports this package
+    from ..sim.integrators import named_copy  # here: sim imports this package
 
     load, rates, _ = base
     bind = {"base_load": load, "base_rates": rates, "NB": nb}
-    f_load = _copy(_load_template, f"forced_load_{label}", bind)
-    f_rates = _copy(_rates_template, f"forced_rates_{label}", bind)
+    f_load = named_copy(_load_template, f"forced_load_{label}", bind)
+    f_rates = named_copy(_rates_template, f"forced_rates_{label}", bind)
     return (f_load, f_rates, project)
 
 

@@ -17,7 +17,7 @@ class ReferenceSample:
     _block: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     @classmethod
-    def from_columns(cls, n: int, columns) -> "ReferenceSample":
+    def from_columns(cls, n: int, columns) -> ReferenceSample:
         """Fill the loop's (n, 9) layout column by column (arrays (n,) or scalars) and view it.
 
         The three arrays are views of one block, which :meth:`stacked` returns without a

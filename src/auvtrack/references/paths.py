@@ -49,8 +49,9 @@ class SineReference(Reference):
         psi_d = qd / den
         psi_dd = (qdd * den - 2.0 * q * qd * qd) / (den * den)
         # written straight into the loop's layout: the paper's run evaluates 90,001 times
-        return ReferenceSample.from_columns(t.shape[0], (u * t, y, np.arctan(q), u, yd, psi_d,
-                                                         0.0, ydd, psi_dd))
+        return ReferenceSample.from_columns(
+            t.shape[0], (u * t, y, np.arctan(q), u, yd, psi_d, 0.0, ydd, psi_dd)
+        )
 
 
 @dataclass(frozen=True)

@@ -19,13 +19,12 @@ from __future__ import annotations
 
 import math
 import threading
-import types
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numba
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
 from .._validation import ConfigError
 from ..controllers.base import check_diag_buffer, diag_buffer
@@ -40,7 +39,7 @@ from .inputs import (
     step_counts,
     time_grid,
 )
-from .integrators import _label
+from .integrators import _label, named_copy
 from .loop import compiled_loop, stop_message
 from .simulate import build_result
 
@@ -147,94 +146,17 @@ def _case_template(
     done[i] = 1
 
 
-def _batch_template(
-    order,
-    pp,
-    pp_off,
-    w,
-    w_off,
-    p,
-    p_off,
-    x,
-    x_off,
-    xp,
-    xp_off,
-    ref,
-    ref_off,
-    noise,
-    noise_off,
-    noise_k0,
-    n_steps,
-    h,
-    control_every,
-    record_every,
-    bound,
-    tau_max,
-    rec_off,
-    out_eta,
-    out_nu,
-    out_tau_cmd,
-    out_tau,
-    out_diag,
-    out_extra,
-    diag_all,
-    acc,
-    status,
-    k_stop,
-    done,
-):
-    """Every case of ``order``; in the parallel copy each iteration is one thread's case."""
+def _batch_template(order, packed):
+    """Every case of ``order``; in the parallel copy each iteration is one thread's case.
+
+    ``packed`` is the tuple of the case function's arguments after ``i`` (:data:`_ARGS`).
+    """
     for j in prange(order.shape[0]):
-        run_case(
-            order[j],
-            pp,
-            pp_off,
-            w,
-            w_off,
-            p,
-            p_off,
-            x,
-            x_off,
-            xp,
-            xp_off,
-            ref,
-            ref_off,
-            noise,
-            noise_off,
-            noise_k0,
-            n_steps,
-            h,
-            control_every,
-            record_every,
-            bound,
-            tau_max,
-            rec_off,
-            out_eta,
-            out_nu,
-            out_tau_cmd,
-            out_tau,
-            out_diag,
-            out_extra,
-            diag_all,
-            acc,
-            status,
-            k_stop,
-            done,
-        )
+        run_case(order[j], *packed)
 
 
-_ARGS = _batch_template.__code__.co_varnames[1 : _batch_template.__code__.co_argcount]
-"""The packed arrays the batch takes after ``order``, by name (see :class:`_Packed`)."""
-
-
-def _copy(template, name, glb_extra, **jit):
-    glb = dict(template.__globals__)
-    glb.update(glb_extra)
-    fn = types.FunctionType(template.__code__, glb, name, template.__defaults__)
-    fn.__qualname__ = name
-    fn.__module__ = template.__module__
-    fn.__doc__ = template.__doc__
-    return njit(cache=True, nogil=True, **jit)(fn)
+_ARGS = _case_template.__code__.co_varnames[1 : _case_template.__code__.co_argcount]
+"""The packed arrays a case reads, by name, in the order of the case function's arguments."""
 
 
 _BATCHES: dict = {}
@@ -247,9 +169,9 @@ def compiled_batch(kernel, plant_kernel, *, parallel: bool):
     if key not in _BATCHES:
         stem = f"{_label(kernel)}__{_label(plant_kernel[1])}"
         loop = compiled_loop(kernel, plant_kernel, accumulate=True)
-        case = _copy(_case_template, f"batch_case_{stem}", {"closed_loop": loop})
+        case = named_copy(_case_template, f"batch_case_{stem}", {"closed_loop": loop}, nogil=True)
         name = f"batch_{stem}" + ("_parallel" if parallel else "_serial")
-        batch = _copy(_batch_template, name, {"run_case": case}, parallel=parallel)
+        batch = named_copy(_batch_template, name, {"run_case": case}, nogil=True, parallel=parallel)
         # keep the kernels alive with the copy, so their ids are never reused for another key
         _BATCHES[key] = (kernel, plant_kernel, batch)
     return _BATCHES[key][2]
@@ -344,6 +266,8 @@ def _pack(scenarios, index, models, t0s, record: bool, threads: int = 1) -> _Pac
     pk = _Packed(index=list(index))
     refs: dict = {}
     ref_blocks, ref_total, ref_offs = [], 0, []
+    hit: tuple | None
+    key: tuple | None
     for i in index:
         sc = scenarios[i]
         n, _ = step_counts(sc)
@@ -432,7 +356,7 @@ def _run_packed(
     # longest cases first, so the last cases to start are short ones (less idle tail)
     order = np.argsort(-a["n_steps"], kind="stable").astype(np.int64)
     fn = compiled_batch(*kernels, parallel=threads > 1)
-    args = [order] + [a[k] for k in _ARGS]
+    args = (order, tuple(a[k] for k in _ARGS))
     error: list = []
 
     def call():
@@ -477,7 +401,7 @@ def _run_packed(
 
 def max_threads() -> int:
     """The number of threads a batch uses by default (numba's, i.e. the CPUs)."""
-    return int(numba.config.NUMBA_NUM_THREADS)
+    return int(numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]
 
 
 def simulate_batch(
@@ -536,7 +460,10 @@ def simulate_batch(
     if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
         raise ConfigError(f"threads: expected a positive integer, got {threads!r}")
     threads = int(min(threads, max_threads()))
-    t0s = [float(t0)] * len(scenarios) if np.ndim(t0) == 0 else [float(v) for v in t0]
+    if np.ndim(t0) == 0:
+        t0s = [float(t0)] * len(scenarios)  # type: ignore[arg-type]
+    else:
+        t0s = [float(v) for v in t0]  # type: ignore[union-attr]
     if len(t0s) != len(scenarios):
         raise ConfigError(f"t0: expected one value or {len(scenarios)}, got {len(t0s)}")
     for v in t0s:
@@ -549,7 +476,7 @@ def simulate_batch(
     message = [""] * n
     t_stop = np.full(n, np.nan)
     metrics = np.full((n, N_METRICS), np.nan)
-    results = [None] * n if record else None
+    results: list | None = [None] * n if record else None
     groups: dict = {}
     python_cases = []
     models: dict = {}
@@ -584,7 +511,7 @@ def simulate_batch(
                 t_grid, ref = pk.grids[j]
                 xp = a["xp"][a["xp_off"][j] : a["xp_off"][j + 1]]
                 out = {name: a[name][r0:r1] for name in _RECORDS}
-                results[i] = build_result(
+                results[i] = build_result(  # type: ignore[index]
                     sc, pk.models[j], st, k, pk.rec_idx[j], t_grid, ref, pk.inputs[j], xp, out
                 )
             if on_case is not None:

@@ -106,15 +106,19 @@ def _rk4_template(pp, w, t, h, x, tau):
         x[i] = s[i]
 
 
-def _copy(template, name: str, bindings: dict):
-    """A copy of ``template`` named ``name`` whose globals include ``bindings``, compiled."""
+def named_copy(template, name: str, bindings: dict, **jit):
+    """A copy of ``template`` named ``name`` whose globals include ``bindings``, compiled
+    with ``njit(cache=True, **jit)``.
+
+    numba's disk cache is keyed by module and function name, so each copy caches on its own.
+    """
     glb = dict(template.__globals__)
     glb.update(bindings)
     fn = types.FunctionType(template.__code__, glb, name, template.__defaults__)
     fn.__qualname__ = name
     fn.__module__ = template.__module__
     fn.__doc__ = template.__doc__
-    return njit(cache=True)(fn)
+    return njit(cache=True, **jit)(fn)
 
 
 def _label(fn) -> str:
@@ -136,7 +140,7 @@ def rk4_for(plant_kernel):
     key = tuple(id(f) for f in plant_kernel)
     if key not in _STEPS:
         p_load, p_rates, p_project = plant_kernel
-        step = _copy(
+        step = named_copy(
             _rk4_template,
             f"rk4_{_label(p_rates)}",
             {"load": p_load, "rates": p_rates, "project": p_project},
@@ -169,7 +173,7 @@ def advance_for(plant_kernel):
     """``advance(pp, w, k0, h, x, tau, n)``: n RK4 steps of ``plant_kernel``, compiled once."""
     key = tuple(id(f) for f in plant_kernel)
     if key not in _ADVANCE:
-        adv = _copy(
+        adv = named_copy(
             _advance_template, f"advance_{_label(plant_kernel[1])}", {"step": rk4_for(plant_kernel)}
         )
         _ADVANCE[key] = (plant_kernel, adv)

@@ -17,14 +17,10 @@ running vector ``acc`` of :mod:`auvtrack.sim.accumulate`; the plain copy has no 
 from __future__ import annotations
 
 import math
-import types
 
-from numba import njit
-
-from .._jit_cache import kernel_tag
 from ..actuators import saturate
 from .accumulate import accumulate
-from .integrators import rk4_for
+from .integrators import _label, named_copy, rk4_for
 
 STATUS_RUNNING = 0
 STATUS_NONFINITE = 1
@@ -144,12 +140,6 @@ def stop_message(status: int, t_stop: float, bound: float) -> str:
 _LOOPS: dict = {}
 
 
-def _label(fn) -> str:
-    """module_name of a kernel, plus :func:`~auvtrack._jit_cache.kernel_tag` for a plugin's."""
-    py = getattr(fn, "py_func", fn)
-    return f"{py.__module__.replace('.', '_')}_{py.__name__}{kernel_tag(py)}"
-
-
 def compiled_loop(kernel, plant_kernel, *, accumulate: bool = False):
     """The closed loop specialised to a controller ``kernel`` and a ``plant_kernel``.
 
@@ -161,15 +151,12 @@ def compiled_loop(kernel, plant_kernel, *, accumulate: bool = False):
     if key not in _LOOPS:
         name = f"closed_loop_{_label(kernel)}__{_label(plant_kernel[1])}"
         name += "_acc" if accumulate else ""
-        tmpl = _closed_loop_template
-        glb = dict(tmpl.__globals__)
-        glb["controller_step"] = kernel
-        glb["plant_step"] = rk4_for(plant_kernel)
-        glb["ACCUMULATE"] = bool(accumulate)
-        fn = types.FunctionType(tmpl.__code__, glb, name, tmpl.__defaults__)
-        fn.__qualname__ = name
-        fn.__module__ = tmpl.__module__
-        fn.__doc__ = tmpl.__doc__
+        bindings = {
+            "controller_step": kernel,
+            "plant_step": rk4_for(plant_kernel),
+            "ACCUMULATE": bool(accumulate),
+        }
+        loop = named_copy(_closed_loop_template, name, bindings)
         # keep the kernels alive with the copy, so their ids are never reused for another key
-        _LOOPS[key] = (kernel, plant_kernel, njit(cache=True)(fn))
+        _LOOPS[key] = (kernel, plant_kernel, loop)
     return _LOOPS[key][2]

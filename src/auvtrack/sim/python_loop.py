@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from ..actuators import saturate
-from .integrators import _copy, _label, rk4_for
+from .integrators import _label, named_copy, rk4_for
 from .loop import STATUS_NONFINITE
 from .result import Result
 
@@ -61,7 +61,7 @@ def _hold_for(plant_kernel):
     if key not in _HOLDS:
         _HOLDS[key] = (
             plant_kernel,
-            _copy(
+            named_copy(
                 _hold_template, f"hold_{_label(plant_kernel[1])}", {"step": rk4_for(plant_kernel)}
             ),
         )
@@ -70,7 +70,8 @@ def _hold_for(plant_kernel):
 
 def simulate_python(scenario) -> Result:
     """Run ``scenario`` whose controller has a Python ``step`` (see module docstring)."""
-    from .inputs import step_counts
+    from .inputs import record_steps, step_counts
+    from .simulate import assemble_result
 
     h = scenario.time_step
     n, every = step_counts(scenario)
@@ -117,34 +118,20 @@ def simulate_python(scenario) -> Result:
             break
     if status == 0:
         out_eta[n], out_nu[n] = eta, nu
-        rows, state, message, t_stop = n + 1, "ok", "", n * h
+        rows, t_stop = n + 1, n * h
     else:
-        rows, t_stop, state = k_stop + 1, k_stop * h, "diverged"
+        rows, t_stop = k_stop + 1, k_stop * h
         out_eta[k_stop], out_nu[k_stop] = eta, nu
         out_cmd[k_stop] = out_tau[k_stop] = np.nan
-        message = (
-            f"non-finite state or input at t = {t_stop:.3f} s"
-            if status == STATUS_NONFINITE
-            else f"tracking error or velocity beyond divergence_bound = "
-            f"{scenario.divergence_bound:g} at t = {t_stop:.3f} s"
-        )
-    idx = np.arange(0, rows, scenario.record_every)
-    if idx[-1] != rows - 1:
-        idx = np.append(idx, rows - 1)
-    return Result(
+    idx = record_steps(rows - 1, scenario.record_every)
+    return assemble_result(
+        scenario,
+        status,
+        t_stop,
         t=t_grid[idx],
+        ref=ref[idx],
         eta=out_eta[idx],
         nu=out_nu[idx],
-        eta_d=ref[idx, 0:3],
-        eta_d_dot=ref[idx, 3:6],
-        eta_d_ddot=ref[idx, 6:9],
         tau_cmd=out_cmd[idx],
         tau=out_tau[idx],
-        diagnostics={},
-        status=state,
-        message=message,
-        t_stop=t_stop,
-        seed=scenario.seed,
-        controller=ctrl.name,
-        settings=scenario.describe(),
     )

@@ -195,16 +195,34 @@ def build_result(scenario, model, status, k, rec_idx, t_grid, ref, w, xp, out) -
     environment, tau_applied = environment_series(
         model, w, rec_idx[:rows], out_eta[sl], out["out_tau"][sl], out_extra[sl]
     )
-    return Result(
+    return assemble_result(
+        scenario,
+        status,
+        t_stop,
         t=t_grid[rec],
+        ref=ref[rec],
         eta=out_eta[sl],
         nu=out_nu[sl],
-        eta_d=ref[rec, 0:3],
-        eta_d_dot=ref[rec, 3:6],
-        eta_d_ddot=ref[rec, 6:9],
         tau_cmd=out["out_tau_cmd"][sl],
         tau=tau_applied,
         diagnostics=diagnostics,
+        environment=environment,
+    )
+
+
+def assemble_result(scenario, status, t_stop, *, t, ref, eta, nu, tau_cmd, tau, **series):
+    """A Result from a loop's status and its recorded rows (``ref`` (n, 9) those rows of the
+    reference); ``series`` are further Result fields (diagnostics, environment)."""
+    ctrl = scenario.controller
+    return Result(
+        t=t,
+        eta=eta,
+        nu=nu,
+        eta_d=ref[:, 0:3],
+        eta_d_dot=ref[:, 3:6],
+        eta_d_ddot=ref[:, 6:9],
+        tau_cmd=tau_cmd,
+        tau=tau,
         diagnostic_info={sig.name: sig for sig in type(ctrl).diagnostic_signals()},
         status="ok" if status == 0 else "diverged",
         message=stop_message(status, t_stop, scenario.divergence_bound),
@@ -212,5 +230,5 @@ def build_result(scenario, model, status, k, rec_idx, t_grid, ref, w, xp, out) -
         seed=scenario.seed,
         controller=ctrl.name,
         settings=scenario.describe(),
-        environment=environment,
+        **series,
     )
