@@ -48,29 +48,11 @@ N_ACC = 41
 SAT_TOL = 1e-9  # as metrics.saturation_fraction
 WINDOW_SLACK = 1e-12  # as metrics._window: a sample at t0 - 1e-12 is inside
 
+_CHANNELS = ("x", "y", "psi")
 METRICS = (
-    "iae_x",
-    "iae_y",
-    "iae_psi",
-    "iae0_x",
-    "iae0_y",
-    "iae0_psi",
-    "ise_x",
-    "ise_y",
-    "ise_psi",
-    "itae_x",
-    "itae_y",
-    "itae_psi",
-    "rms_x",
-    "rms_y",
-    "rms_psi",
-    "peak_x",
-    "peak_y",
-    "peak_psi",
+    *(f"{m}_{c}" for m in ("iae", "iae0", "ise", "itae", "rms", "peak") for c in _CHANNELS),
     "energy",
-    "saturated_x",
-    "saturated_y",
-    "saturated_psi",
+    *(f"saturated_{c}" for c in _CHANNELS),
     "z_final",
 )
 """The metrics :func:`finish` returns, in this order (the columns of a sweep row)."""

@@ -28,17 +28,8 @@ from numba import prange
 
 from .._validation import ConfigError
 from ..controllers.base import check_diag_buffer, diag_buffer
+from . import inputs
 from .accumulate import METRICS, N_ACC, N_METRICS, accumulate, finish_into, new_accumulator
-from .inputs import (
-    applied_index,
-    controller_start,
-    noise_window,
-    plant_start,
-    record_steps,
-    reference_grid,
-    step_counts,
-    time_grid,
-)
 from .integrators import _label, named_copy
 from .loop import compiled_loop, stop_message
 from .simulate import build_result
@@ -257,8 +248,8 @@ def _noise_windows(scenarios, index, grids, threads: int) -> list:
         from concurrent.futures import ThreadPoolExecutor
 
         with ThreadPoolExecutor(max_workers=threads) as pool:
-            return list(pool.map(lambda job: noise_window(*job), jobs))
-    return [noise_window(*job) for job in jobs]
+            return list(pool.map(lambda job: inputs.noise_window(*job), jobs))
+    return [inputs.noise_window(*job) for job in jobs]
 
 
 def _pack(scenarios, index, models, t0s, record: bool, threads: int = 1) -> _Packed:
@@ -270,7 +261,7 @@ def _pack(scenarios, index, models, t0s, record: bool, threads: int = 1) -> _Pac
     key: tuple | None
     for i in index:
         sc = scenarios[i]
-        n, _ = step_counts(sc)
+        n, _ = inputs.step_counts(sc)
         h = sc.time_step
         key = (sc.reference, h, n)
         try:
@@ -278,8 +269,8 @@ def _pack(scenarios, index, models, t0s, record: bool, threads: int = 1) -> _Pac
         except TypeError:  # an unhashable reference: evaluate it for this case alone
             hit, key = None, None
         if hit is None:
-            t_grid = time_grid(n, h)
-            ref = reference_grid(sc, t_grid)
+            t_grid = inputs.time_grid(n, h)
+            ref = inputs.reference_grid(sc, t_grid)
             hit = (t_grid, ref, ref_total)
             ref_blocks.append(ref)
             ref_total += ref.shape[0]
@@ -294,24 +285,24 @@ def _pack(scenarios, index, models, t0s, record: bool, threads: int = 1) -> _Pac
     rec_len = []
     for pos, i in enumerate(index):
         sc = scenarios[i]
-        n, ce = step_counts(sc)
+        n, ce = inputs.step_counts(sc)
         k0, rows = windows[pos]
         noise0 = rows[0] if (rows.shape[0] and k0 == 0) else np.zeros(6)
         model = models[i]
-        pp, xp, w = plant_start(sc, model, n)
-        p, x = controller_start(sc, xp[0:3], xp[3:6], noise0)
+        pp, xp, w = inputs.plant_start(sc, model, n)
+        p, x = inputs.controller_start(sc, xp[0:3], xp[3:6], noise0)
         pk.models.append(model)
         pk.inputs.append(w)
         for name, value in (("pp", pp), ("w", w), ("p", p), ("x", x), ("xp", xp)):
             cols[name].append(value)
         cols["noise"].append(rows)
-        cols["acc"].append(new_accumulator(t0s[i], applied_index(model)))
+        cols["acc"].append(new_accumulator(t0s[i], inputs.applied_index(model)))
         scal["noise_k0"].append(k0)
         scal["n_steps"].append(n)
         scal["h"].append(sc.time_step)
         scal["control_every"].append(ce)
         if record:
-            ri = record_steps(n, sc.record_every)
+            ri = inputs.record_steps(n, sc.record_every)
             pk.rec_idx.append(ri)
             scal["record_every"].append(sc.record_every)
             rec_len.append(ri.size)
@@ -549,7 +540,7 @@ def _check_batch_memory(scenarios, record: bool) -> None:
     need = 0
     grids = set()
     for sc in scenarios:
-        n, _ = step_counts(sc)
+        n, _ = inputs.step_counts(sc)
         try:
             key = (sc.reference, sc.time_step, n)
             fresh = key not in grids

@@ -124,14 +124,5 @@ def simulate_python(scenario) -> Result:
         out_eta[k_stop], out_nu[k_stop] = eta, nu
         out_cmd[k_stop] = out_tau[k_stop] = np.nan
     idx = record_steps(rows - 1, scenario.record_every)
-    return assemble_result(
-        scenario,
-        status,
-        t_stop,
-        t=t_grid[idx],
-        ref=ref[idx],
-        eta=out_eta[idx],
-        nu=out_nu[idx],
-        tau_cmd=out_cmd[idx],
-        tau=out_tau[idx],
-    )
+    series = dict(t=t_grid, ref=ref, eta=out_eta, nu=out_nu, tau_cmd=out_cmd, tau=out_tau)
+    return assemble_result(scenario, status, t_stop, **{k: v[idx] for k, v in series.items()})
