@@ -1,6 +1,6 @@
 """SIMD lanes: several cases per thread in structure-of-arrays form, against scalar runs.
 
-Run by hand (not in CI): ``python benchmarks/bench_lanes.py [--quick] [--asm]``.
+Run by hand (not in CI): ``python benchmarks/bench_lanes.py [--quick] [--lanes 4 8 16] [--asm]``.
 
 The question (issue 9, item 4): a batch runs one case per thread. Would advancing L
 cases in lock-step, every state variable an array of L lanes, let llvm put the lanes in
@@ -12,7 +12,8 @@ interleaved rounds, best of N CPU times of the process (all runs are single-thre
 - ``lanes``: the same arithmetic, structure-of-arrays: every lane loop is innermost,
   over contiguous float64 arrays, without branches (the ``n2 >= 1e-4`` test of the
   chattering gain is a multiply by the comparison), L a compile-time constant (one
-  named copy of the kernel per L, the way sim/loop.py copies its loop template).
+  named copy of the kernel per L, the way sim/loop.py copies its loop template), and
+  a copy that reads L from the arrays' shape at run time;
   The transcendental calls (exp of the 12 RBF neurons, cos/sin of psi, sin(v), the
   angle wrap's fmod) sit in loops of their own, so the polynomial loops have no calls;
 - ``plant``: the same two forms of the plant's RK4 step alone (eq. (1) of the paper
