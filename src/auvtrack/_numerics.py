@@ -38,6 +38,25 @@ def inertial_velocity(c, s, nu):
 
 
 @njit(cache=True, inline="always")
+def tracking_error(eta, ref, w0, w1, w2):
+    """eq. (3): the inertial tracking error and its derivative.
+
+    ``eta`` (3,) the measured pose, ``ref`` (9,) ``[eta_d, eta_d', eta_d'']``,
+    ``(w0, w1, w2)`` the inertial velocity omega (eq. 6, R(psi) nu or an observer's
+    estimate). Returns ``(e0, e1, e2, ed0, ed1, ed2)``: e = eta - eta_d with the yaw error
+    wrapped (docs/design.md §2) and e' = omega - eta_d'.
+    """
+    return (
+        eta[0] - ref[0],
+        eta[1] - ref[1],
+        wrap_angle(eta[2] - ref[2]),
+        w0 - ref[3],
+        w1 - ref[4],
+        w2 - ref[5],
+    )
+
+
+@njit(cache=True, inline="always")
 def body_to_inertial(psi, vb, out):
     """out = R(psi) vb (eq. 1); ``vb`` and ``out`` have shape (3,) and may not alias."""
     out[0], out[1], out[2] = inertial_velocity(math.cos(psi), math.sin(psi), vb)

@@ -16,17 +16,16 @@ from dataclasses import replace
 import numpy as np
 from numba import njit
 
-from .._numerics import inertial_velocity, wrap_angle
+from .._numerics import inertial_velocity, tracking_error
 from ..vehicles.dynamics import N_VEHICLE_PARAMS
-from .base import Controller
+from .base import Controller, Stateless
 from .borl import OPTIONS as BORL_OPTIONS
 from .identifier import (
     MODEL_INERTIA,
     NOMINAL,
     NominalModel,
+    command_from_delta_m,
     known_dynamics,
-    nominal_model_force,
-    resolve_nominal,
 )
 from .options import SAMPLE_TIME, TAU_MAX, Entry, Options
 
@@ -76,14 +75,14 @@ def backstepping_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
     # nominal f(xi) of eq. (6)/(7): R_dot nu - R M^-1 (C nu + D nu), d left out
     known_dynamics(p, P_VP, True, True, psi, nu_m, fk)
     om0, om1, om2 = inertial_velocity(cp, sp, nu_m)
+    errors = tracking_error(eta_m, ref, om0, om1, om2)
+    oms = (om0, om1, om2)
     # BacksteppingController.diagnostics: s = z2 at 0..2, f_hat = f_nominal at 3..5,
     # delta_m at 6..8
     for k in range(3):
-        om = om0 if k == 0 else (om1 if k == 1 else om2)
-        z1 = eta_m[k] - ref[k]  # z1 = eta - eta_d
-        if k == 2:
-            z1 = wrap_angle(z1)
-        zd1 = om - ref[3 + k]  # z1' = omega - eta_d'
+        om = oms[k]
+        z1 = errors[k]  # z1 = eta - eta_d
+        zd1 = errors[3 + k]  # z1' = omega - eta_d'
         alpha = ref[3 + k] - g1 * z1  # virtual control, step 1
         z2 = om - alpha  # step 2 error
         alpha_dot = ref[6 + k] - g1 * zd1  # exact: alpha depends on known signals
@@ -91,13 +90,10 @@ def backstepping_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
         diag[6 + k] = alpha_dot - z1 - g2 * z2 - fk[k]
         diag[k] = z2  # = e' + gamma1 e, filter-like error
         diag[3 + k] = fk[k]
-    # delta = M_nom R^T delta_m (inverse of eq. 6's delta_m = R M^-1 delta)
-    tau_cmd[0], tau_cmd[1], tau_cmd[2] = nominal_model_force(
-        p, P_VP, cp, sp, diag[6], diag[7], diag[8]
-    )
+    command_from_delta_m(p, P_VP, cp, sp, diag, tau_cmd)  # delta = M_nom R^T delta_m
 
 
-class BacksteppingController(NominalModel, Controller):
+class BacksteppingController(NominalModel, Stateless, Controller):
     """Model-based backstepping with the nominal M, C(nu), D(nu) (d unknown).
 
     z1 = eta - eta_d, alpha = eta_d' - gamma1 z1, z2 = R nu - alpha,
@@ -121,16 +117,5 @@ class BacksteppingController(NominalModel, Controller):
     )
     kernel = backstepping_step
     diagnostics = (("s", 3), ("f_hat", 3), ("delta_m", 3))
-
     options = OPTIONS
     params = PARAMS
-
-    def setup(self) -> None:
-        resolve_nominal(self)
-
-    def state_layout(self) -> dict:
-        return {}
-
-    def initial_state(self, eta, nu) -> np.ndarray:
-        """No internal state: a single unused entry (numba needs a typed array)."""
-        return np.zeros(1)

@@ -69,6 +69,14 @@ def diagnostic_slices(declared) -> dict:
     return out
 
 
+class Stateless:
+    """Mixin of a controller without internal state (its kernel does not use ``x``)."""
+
+    def initial_state(self, eta, nu) -> np.ndarray:
+        """No internal state: a single unused entry (numba needs a typed array)."""
+        return np.zeros(1)
+
+
 class Controller:
     """Base class: a compiled ``kernel`` with parameters, state and a step method.
 

@@ -21,24 +21,25 @@ import math
 import numpy as np
 from numba import njit
 
-from .._numerics import inertial_velocity, rotate, rotate_back, wrap_angle
+from .._numerics import inertial_velocity, rotate, rotate_back, tracking_error
 from .base import Controller
 from .identifier import (
     IDENTIFIER_OPTIONS,
     SHARED_HEAD,
+    SHARED_OFFSETS,
     SHARED_TAIL,
-    NominalModel,
+    IdentifierBaseline,
     actor_critic_column,
     actor_critic_update,
+    command_from_delta_m,
     gaussian_basis,
     identifier_update,
     known_dynamics,
     net_output,
-    nominal_model_force,
-    resolve_nominal,
+    networks,
     sum_squares,
 )
-from .options import INITIAL_WEIGHTS, Option, Options, basis_options, check_basis
+from .options import INITIAL_WEIGHTS, Option, Options, basis_options
 
 
 def _gamma_pair(position_gain: float, velocity_gain: float) -> tuple[float, float]:
@@ -157,29 +158,19 @@ P_GC1 = PARAMS.offset("critic_rate_1")  # critic rate gamma_c1
 P_GA1 = PARAMS.offset("actor_rate_1")  # actor rate gamma_a1
 P_GC2 = PARAMS.offset("critic_rate_2")  # critic rate gamma_c2
 P_GA2 = PARAMS.offset("actor_rate_2")  # actor rate gamma_a2
-P_GF = PARAMS.offset("identifier_gain")  # identifier gain Gamma
-P_SIGMA = PARAMS.offset("identifier_leakage")  # identifier leakage sigma
-P_ID = PARAMS.offset("identifier")  # 1: identifier on
-P_MODEL = PARAMS.offset("nominal_coriolis_damping")  # 1: nominal C nu + D nu known
-P_ROT = PARAMS.offset("kinematic_term")  # 1: kinematic term R_dot nu known
 P_ADOT = PARAMS.offset("virtual_derivative")  # 1: analytic alpha_dot; 0: identifier
 P_ID_BODY = PARAMS.offset("identifier_frame")  # 1: f_hat = R(psi) W_f^T S_f(nu)
-P_WIDTH = PARAMS.offset("rbf_width")  # RBF width of S1, S2
-P_FWIDTH = PARAMS.offset("identifier_rbf_width")  # RBF width of S_f
-P_N = PARAMS.offset("n_neurons")  # neurons per actor/critic network
-P_NF = PARAMS.offset("identifier_neurons")  # identifier neurons
-P_VP = PARAMS.offset("nominal_vehicle")  # (N_VEHICLE_PARAMS) nominal vehicle
-P_CENTRES = PARAMS.offset("centres")  # (N) centres of S1, S2, then (NF) of S_f
+# the shared entries (identifier.SHARED_OFFSETS); the actor-critic basis is S1 and S2
+P_GF, P_SIGMA, P_ID, P_MODEL, P_ROT, P_WIDTH, P_FWIDTH, P_N, P_NF, P_VP, P_CENTRES = map(
+    PARAMS.offset, SHARED_OFFSETS
+)
 
 
 @njit(cache=True)
 def borl_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
     """One sample of B-ORL; see :class:`BORLController`. State layout:
     [W_c1, W_a1, W_c2, W_a2] (each N x 3) then W_f (NF x 3), all row major."""
-    n = int(p[P_N])
-    nf = int(p[P_NF])
-    centres = p[P_CENTRES : P_CENTRES + n]
-    fcentres = p[P_CENTRES + n : P_CENTRES + n + nf]
+    n, nf, centres, fcentres = networks(p, P_N, P_NF, P_CENTRES)
     oc1 = 0
     oa1 = 3 * n
     oc2 = 6 * n
@@ -207,12 +198,7 @@ def borl_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
     om0, om1, om2 = inertial_velocity(cp, sp, nu_m)
     # Wen et al. (2019) step 1 / docs/design.md §4: z1 = eta - eta_d
     # (yaw wrapped, docs/design.md §2)
-    for i in range(3):
-        zz[i] = eta_m[i] - ref[i]
-    zz[2] = wrap_angle(zz[2])
-    zd1[0] = om0 - ref[3]
-    zd1[1] = om1 - ref[4]
-    zd1[2] = om2 - ref[5]
+    zz[0], zz[1], zz[2], zd1[0], zd1[1], zd1[2] = tracking_error(eta_m, ref, om0, om1, om2)
     ss1 = gaussian_basis(zz, 3, centres, width, phi1)
     # Wen et al. (2019) step 1 / docs/design.md §4: alpha = eta_d' - gamma1 z1 - 1/2 W_a1^T S1(z1)
     a0 = ref[3] - g1 * zz[0] - 0.5 * net_output(x, oa1, n, 3, phi1, 0)
@@ -264,10 +250,7 @@ def borl_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
         )
         diag[3 + k] = fh + fk[k]  # 0 when neither identifier nor known terms are on
         diag[k] = zz[3 + k]
-    # docs/design.md §4: delta = M_nom R^T delta_m
-    tau_cmd[0], tau_cmd[1], tau_cmd[2] = nominal_model_force(
-        p, P_VP, cp, sp, diag[6], diag[7], diag[8]
-    )
+    command_from_delta_m(p, P_VP, cp, sp, diag, tau_cmd)  # docs/design.md §4: M_nom R^T delta_m
     diag[9] = math.sqrt(sum_squares(x, oa1, 3 * n) + sum_squares(x, oa2, 3 * n))
     diag[10] = math.sqrt(sum_squares(x, oc1, 3 * n) + sum_squares(x, oc2, 3 * n))
 
@@ -283,7 +266,7 @@ def borl_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
         identifier_update(x, of, nf, phif, z0, z1, zz[5], p[P_GF], p[P_SIGMA], dt)
 
 
-class BORLController(NominalModel, Controller):
+class BORLController(IdentifierBaseline, Controller):
     """B-ORL: optimized backstepping with two actor-critic pairs and an RBF identifier.
 
     A reconstruction of Wen et al. (2019) as docs/design.md §4 specifies it
@@ -340,33 +323,6 @@ class BORLController(NominalModel, Controller):
         "identifier), without which the equal-bandwidth rule does not hold."
     )
     kernel = borl_step
-    diagnostics = (("s", 3), ("f_hat", 3), ("delta_m", 3), ("wa_norm", 1), ("wc_norm", 1))
-
+    networks = (("_1", 3), ("_2", 3))  # state: W_c1, W_a1, W_c2, W_a2 (N x 3 each), W_f
     options = OPTIONS
     params = PARAMS
-
-    def setup(self) -> None:
-        self.basis = check_basis(self)
-        self.identifier_basis = check_basis(self, "identifier_")
-        resolve_nominal(self)
-
-    def state_layout(self) -> dict:
-        n = self.basis.size
-        nf = self.identifier_basis.size
-        return {
-            "w_critic_1": slice(0, 3 * n),
-            "w_actor_1": slice(3 * n, 6 * n),
-            "w_critic_2": slice(6 * n, 9 * n),
-            "w_actor_2": slice(9 * n, 12 * n),
-            "w_identifier": slice(12 * n, 12 * n + 3 * nf),
-        }
-
-    def initial_state(self, eta, nu) -> np.ndarray:
-        """W_c(0), W_a(0) everywhere as configured; W_f(0) = 0 (f_hat(0) = 0)."""
-        n = self.basis.size
-        x = np.zeros(12 * n + 3 * self.identifier_basis.size)
-        x[0 : 3 * n] = self.initial_critic_weight
-        x[3 * n : 6 * n] = self.initial_actor_weight
-        x[6 * n : 9 * n] = self.initial_critic_weight
-        x[9 * n : 12 * n] = self.initial_actor_weight
-        return x

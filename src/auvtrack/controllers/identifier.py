@@ -23,12 +23,23 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from typing import TYPE_CHECKING, Any, ClassVar
 
+import numpy as np
 from numba import njit
 
 from .._numerics import rotate, rotate_back
 from ..vehicles.dynamics import N_VEHICLE_PARAMS, V_DIAG, V_M, V_MINV, calm_forces
-from .options import NOMINAL_INERTIA, SAMPLE_TIME, TAU_MAX, Entry, Option, Options, basis_options
+from .options import (
+    NOMINAL_INERTIA,
+    SAMPLE_TIME,
+    TAU_MAX,
+    Entry,
+    Option,
+    Options,
+    basis_options,
+    check_basis,
+)
 
 
 @njit(cache=True, inline="always")
@@ -183,6 +194,14 @@ def known_dynamics(p, voff, use_rotation, use_model, psi, nu, out):
 
 
 @njit(cache=True, inline="always")
+def networks(p, p_n, p_nf, p_centres):
+    """The two bases SHARED_TAIL packs: N, NF and the centres of S (N,) and of S_f (NF,)."""
+    n = int(p[p_n])
+    nf = int(p[p_nf])
+    return n, nf, p[p_centres : p_centres + n], p[p_centres + n : p_centres + n + nf]
+
+
+@njit(cache=True, inline="always")
 def nominal_model_force(p, voff, c, s, a0, a1, a2):
     """M_nom R(psi)^T a: the force that gives the inertial acceleration ``a`` under the model
     delta_m = R M^-1 delta of eq. (6), inverted (eq. 37); returns (X, Y, N).
@@ -198,6 +217,15 @@ def nominal_model_force(p, voff, c, s, a0, a1, a2):
         p[m] * b0 + p[m + 1] * b1 + p[m + 2] * a2,
         p[m + 3] * b0 + p[m + 4] * b1 + p[m + 5] * a2,
         p[m + 6] * b0 + p[m + 7] * b1 + p[m + 8] * a2,
+    )
+
+
+@njit(cache=True, inline="always")
+def command_from_delta_m(p, voff, c, s, diag, tau_cmd):
+    """tau_cmd = M_nom R(psi)^T delta_m for the delta_m a kernel wrote at ``diag[6:9]``
+    (:func:`nominal_model_force`; the inverse of eq. 6's delta_m = R M^-1 delta)."""
+    tau_cmd[0], tau_cmd[1], tau_cmd[2] = nominal_model_force(
+        p, voff, c, s, diag[6], diag[7], diag[8]
     )
 
 
@@ -241,13 +269,18 @@ class NominalModel:
     disturbance d is not known) or ``"plant"``, the plant's own vehicle, which the
     :class:`~auvtrack.Scenario` (or :meth:`bind_plant`) supplies. ``nominal_inertia``, when
     given, replaces the diagonal of that M; otherwise it resolves to it, so
-    :meth:`settings` shows what the controller was told. A subclass calls
-    :func:`resolve_nominal` in its ``setup``.
+    :meth:`settings` shows what the controller was told. Its :meth:`setup`
+    calls :func:`resolve_nominal`; a subclass with a ``setup`` of its own calls
+    ``super().setup()``.
     """
 
     plant_vehicle = None
     _nominal = None
     nominal: str  # an option of every controller with this mixin (its declared options)
+
+    def setup(self) -> None:
+        """Resolve the nominal model (:func:`resolve_nominal`)."""
+        resolve_nominal(self)
 
     def bind_plant(self, vehicle) -> None:
         """Tell a ``nominal = "plant"`` controller the plant's vehicle (no effect otherwise)."""
@@ -272,8 +305,6 @@ def resolve_nominal(ctrl) -> None:
     Raises :class:`~auvtrack.ConfigError` naming ``nominal_inertia`` when the given
     diagonal with the model's off-diagonal entries is not positive definite.
     """
-    import numpy as np
-
     from .._validation import ConfigError
     from ..vehicles import preset
     from ..vehicles.dynamics import N_DISTURBANCE_BASIS, pack
@@ -398,3 +429,73 @@ SHARED_TAIL = (
     ),
 )
 """The last parameter entries of L-ORL and B-ORL: widths, sizes, nominal vehicle, centres."""
+
+SHARED_OFFSETS = (
+    "identifier_gain",
+    "identifier_leakage",
+    "identifier",
+    "nominal_coriolis_damping",
+    "kinematic_term",
+    "rbf_width",
+    "identifier_rbf_width",
+    "n_neurons",
+    "identifier_neurons",
+    "nominal_vehicle",
+    "centres",
+)
+"""The shared entries a kernel reads, in the order a controller module unpacks their offsets
+(``map(PARAMS.offset, SHARED_OFFSETS)``): P_GF identifier gain Gamma, P_SIGMA leakage sigma,
+P_ID identifier on (1), P_MODEL nominal C nu + D nu known (1), P_ROT kinematic term R_dot nu
+known (1), P_WIDTH width of the actor-critic basis, P_FWIDTH width of S_f, P_N and P_NF their
+neuron counts, P_VP the nominal vehicle (N_VEHICLE_PARAMS), P_CENTRES the centres of the
+actor-critic basis (N), then those of S_f (NF)."""
+
+
+class IdentifierBaseline(NominalModel):
+    """The Python side L-ORL and B-ORL share: bases, nominal model, diagnostics, state.
+
+    :meth:`setup` makes the actor-critic basis (``basis``, options ``rbf_*``, ``n_neurons``)
+    and the identifier's S_f (``identifier_basis``) and resolves the nominal model. The
+    state is, for each actor-critic pair of :attr:`networks` in order, W_c then W_a (N x q
+    each), then W_f (NF x 3), all row major.
+    """
+
+    networks: ClassVar[tuple[tuple[str, int], ...]] = ()
+    """(suffix of the state names, outputs q) per actor-critic pair, in state order."""
+    diagnostics: ClassVar[tuple[tuple[str, int], ...]] = (
+        ("s", 3),
+        ("f_hat", 3),
+        ("delta_m", 3),
+        ("wa_norm", 1),
+        ("wc_norm", 1),
+    )
+
+    if TYPE_CHECKING:
+        # the declared options are attributes set by Controller's constructor
+        def __getattr__(self, name: str) -> Any: ...
+
+    def setup(self) -> None:
+        self.basis = check_basis(self)
+        self.identifier_basis = check_basis(self, "identifier_")
+        super().setup()
+
+    def state_layout(self) -> dict:
+        n = self.basis.size
+        out, off = {}, 0
+        for suffix, q in self.networks:
+            for part in ("w_critic", "w_actor"):
+                out[part + suffix] = slice(off, off + q * n)
+                off += q * n
+        out["w_identifier"] = slice(off, off + 3 * self.identifier_basis.size)
+        return out
+
+    def initial_state(self, eta, nu) -> np.ndarray:
+        """W_c(0), W_a(0) everywhere as configured; W_f(0) = 0 (f_hat(0) = 0)."""
+        layout = self.state_layout()
+        x = np.zeros(layout["w_identifier"].stop)
+        for name, part in layout.items():
+            if name.startswith("w_critic"):
+                x[part] = self.initial_critic_weight
+            elif name.startswith("w_actor"):
+                x[part] = self.initial_actor_weight
+        return x

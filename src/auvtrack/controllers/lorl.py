@@ -17,24 +17,25 @@ import math
 import numpy as np
 from numba import njit
 
-from .._numerics import inertial_velocity, wrap_angle
+from .._numerics import inertial_velocity, tracking_error
 from .._validation import ConfigError
 from .base import Controller
 from .identifier import (
     IDENTIFIER_OPTIONS,
     SHARED_HEAD,
+    SHARED_OFFSETS,
     SHARED_TAIL,
-    NominalModel,
+    IdentifierBaseline,
     actor_critic_update,
+    command_from_delta_m,
     gaussian_basis,
     identifier_update,
     known_dynamics,
     net_output,
-    nominal_model_force,
-    resolve_nominal,
+    networks,
     sum_squares,
 )
-from .options import INITIAL_WEIGHTS, Entry, Option, Options, basis_options, check_basis
+from .options import INITIAL_WEIGHTS, Entry, Option, Options, basis_options
 
 # --- options, declared once (constructor, settings, [controller] schema, docs) ----
 OPTIONS = Options(
@@ -122,28 +123,18 @@ P_BTP = PARAMS.offset("btp")  # (18) B^T P, 3 x 6 row major
 P_RINV = PARAMS.offset("inverse_control_weight")  # (3) diag R^-1
 P_GC = PARAMS.offset("critic_rate")  # critic rate gamma_c
 P_GA = PARAMS.offset("actor_rate")  # actor rate gamma_a
-P_GF = PARAMS.offset("identifier_gain")  # identifier gain Gamma
-P_SIGMA = PARAMS.offset("identifier_leakage")  # identifier leakage sigma
-P_ID = PARAMS.offset("identifier")  # 1: identifier on
-P_MODEL = PARAMS.offset("nominal_coriolis_damping")  # 1: nominal C nu + D nu known
-P_ROT = PARAMS.offset("kinematic_term")  # 1: kinematic term R_dot nu known
 P_IDERR = PARAMS.offset("identifier_error")  # 1: identifier error B^T P X; 0: e'
-P_WIDTH = PARAMS.offset("rbf_width")  # RBF width of S
-P_FWIDTH = PARAMS.offset("identifier_rbf_width")  # RBF width of S_f
-P_N = PARAMS.offset("n_neurons")  # neurons of S
-P_NF = PARAMS.offset("identifier_neurons")  # identifier neurons
-P_VP = PARAMS.offset("nominal_vehicle")  # (N_VEHICLE_PARAMS) nominal vehicle
-P_CENTRES = PARAMS.offset("centres")  # (N) centres of S, then (NF) of S_f
+# the shared entries (identifier.SHARED_OFFSETS); the actor-critic basis is S
+P_GF, P_SIGMA, P_ID, P_MODEL, P_ROT, P_WIDTH, P_FWIDTH, P_N, P_NF, P_VP, P_CENTRES = map(
+    PARAMS.offset, SHARED_OFFSETS
+)
 
 
 @njit(cache=True)
 def lorl_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
     """One sample of L-ORL; see :class:`LORLController`. State layout:
     W_c (N x 6), W_a (N x 6), W_f (NF x 3), all row major."""
-    n = int(p[P_N])
-    nf = int(p[P_NF])
-    centres = p[P_CENTRES : P_CENTRES + n]
-    fcentres = p[P_CENTRES + n : P_CENTRES + n + nf]
+    n, nf, centres, fcentres = networks(p, P_N, P_NF, P_CENTRES)
     oc = 0
     oa = 6 * n
     of = 12 * n
@@ -159,13 +150,8 @@ def lorl_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
     phif = work[12 + n : 12 + n + nf]
 
     # docs/design.md §4: X = [e; e'], e = eta - eta_d (yaw wrapped), e' = R nu - eta_d' (eq. 6)
-    for i in range(3):
-        xx[i] = eta_m[i] - ref[i]
-    xx[2] = wrap_angle(xx[2])
     om0, om1, om2 = inertial_velocity(cp, sp, nu_m)
-    xx[3] = om0 - ref[3]
-    xx[4] = om1 - ref[4]
-    xx[5] = om2 - ref[5]
+    xx[0], xx[1], xx[2], xx[3], xx[4], xx[5] = tracking_error(eta_m, ref, om0, om1, om2)
     gaussian_basis(xx, 6, centres, p[P_WIDTH], phi)
 
     known_dynamics(p, P_VP, p[P_ROT] > 0.5, p[P_MODEL] > 0.5, psi, nu_m, fk)
@@ -190,10 +176,7 @@ def lorl_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
         diag[6 + k] = v + ref[6 + k] - fh - fk[k]
         diag[3 + k] = fh + fk[k]  # 0 when neither identifier nor known terms are on
         diag[k] = bpx
-    # docs/design.md §4: delta = M_nom R^T delta_m (inverse of eq. 6's delta_m = R M^-1 delta)
-    tau_cmd[0], tau_cmd[1], tau_cmd[2] = nominal_model_force(
-        p, P_VP, cp, sp, diag[6], diag[7], diag[8]
-    )
+    command_from_delta_m(p, P_VP, cp, sp, diag, tau_cmd)  # docs/design.md §4: M_nom R^T delta_m
     diag[9] = math.sqrt(sum_squares(x, oa, 6 * n))
     diag[10] = math.sqrt(sum_squares(x, oc, 6 * n))
 
@@ -234,7 +217,7 @@ def riccati_gains(position_weight, velocity_weight, control_weight):
     return pm, k
 
 
-class LORLController(NominalModel, Controller):
+class LORLController(IdentifierBaseline, Controller):
     """L-ORL: feedback linearization + LQR value + actor-critic correction + RBF identifier.
 
     A reconstruction of the paper's ref. [15] as docs/design.md §4 specifies it
@@ -284,15 +267,12 @@ class LORLController(NominalModel, Controller):
         "f), and the kinematic term Ṙν is known (kinematic_term)."
     )
     kernel = lorl_step
-    diagnostics = (("s", 3), ("f_hat", 3), ("delta_m", 3), ("wa_norm", 1), ("wc_norm", 1))
-
+    networks = (("", 6),)  # state: W_c, W_a (N x 6 each), W_f
     options = OPTIONS
     params = PARAMS
 
     def setup(self) -> None:
-        self.basis = check_basis(self)
-        self.identifier_basis = check_basis(self, "identifier_")
-        resolve_nominal(self)
+        super().setup()
         try:
             self.riccati, self.gain = riccati_gains(
                 self.position_weight, self.velocity_weight, self.control_weight
@@ -301,20 +281,3 @@ class LORLController(NominalModel, Controller):
             raise ConfigError(
                 f"position_weight: Riccati equation has no solution ({exc})"
             ) from None
-
-    def state_layout(self) -> dict:
-        n = self.basis.size
-        nf = self.identifier_basis.size
-        return {
-            "w_critic": slice(0, 6 * n),
-            "w_actor": slice(6 * n, 12 * n),
-            "w_identifier": slice(12 * n, 12 * n + 3 * nf),
-        }
-
-    def initial_state(self, eta, nu) -> np.ndarray:
-        """W_c(0), W_a(0) everywhere as configured; W_f(0) = 0 (f_hat(0) = 0)."""
-        n = self.basis.size
-        x = np.zeros(12 * n + 3 * self.identifier_basis.size)
-        x[0 : 6 * n] = self.initial_critic_weight
-        x[6 * n : 12 * n] = self.initial_actor_weight
-        return x

@@ -8,9 +8,9 @@ from dataclasses import replace
 import numpy as np
 from numba import njit
 
-from .._numerics import inertial_velocity, rotate, rotate_back, saturation_excess, wrap_angle
+from .._numerics import inertial_velocity, rotate, rotate_back, saturation_excess, tracking_error
 from .base import Controller
-from .identifier import MODEL_INERTIA, NOMINAL, NominalModel, nominal_diagonal, resolve_nominal
+from .identifier import MODEL_INERTIA, NOMINAL, NominalModel, nominal_diagonal
 from .options import SAMPLE_TIME, TAU_MAX, Entry, Option, Options
 
 AW_MODES = {"none": 0.0, "back-calculation": 1.0, "conditional": 2.0}
@@ -127,13 +127,8 @@ def pid_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
     cp = math.cos(psi)
     sp = math.sin(psi)
     # eq. (3), (6): inertial error and its derivative from the measured velocity
-    e0 = eta_m[0] - ref[0]
-    e1 = eta_m[1] - ref[1]
-    e2 = wrap_angle(eta_m[2] - ref[2])
     om0, om1, om2 = inertial_velocity(cp, sp, nu_m)
-    d0 = om0 - ref[3]
-    d1 = om1 - ref[4]
-    d2 = om2 - ref[5]
+    e0, e1, e2, d0, d1, d2 = tracking_error(eta_m, ref, om0, om1, om2)
     # u = -Kp e - Kd e' + I, inertial frame [N, N, N m]
     u0 = -p[P_KP] * e0 - p[P_KD] * d0 + x[0]
     u1 = -p[P_KP + 1] * e1 - p[P_KD + 1] * d1 + x[1]
@@ -206,7 +201,7 @@ class PIDController(NominalModel, Controller):
     params = PARAMS
 
     def setup(self) -> None:
-        resolve_nominal(self)
+        super().setup()
         if self.tracking_time is None:
             # Astrom and Hagglund's rule of thumb T_t = sqrt(T_i T_d), the fastest channel
             ki = np.where(self.integral_gain > 0, self.integral_gain, np.inf)

@@ -14,7 +14,7 @@ from .._numerics import (
     nominal_force,
     rotate,
     saturation_excess,
-    wrap_angle,
+    tracking_error,
 )
 from ..observers.eso import eso_update
 from .base import Controller
@@ -335,12 +335,7 @@ def proposed_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
         om0, om1, om2 = x[X_ESO + 3], x[X_ESO + 4], x[X_ESO + 5]
     else:
         om0, om1, om2 = inertial_velocity(cp, sp, nu_m)
-    e0 = eta_m[0] - ref[0]
-    e1 = eta_m[1] - ref[1]
-    e2 = wrap_angle(eta_m[2] - ref[2])
-    ed0 = om0 - ref[3]
-    ed1 = om1 - ref[4]
-    ed2 = om2 - ref[5]
+    e0, e1, e2, ed0, ed1, ed2 = tracking_error(eta_m, ref, om0, om1, om2)
     # eq. (4), (8): filter error s = Lambda eta_e + eta_e_dot
     s0 = lam0 * e0 + ed0
     s1 = lam1 * e1 + ed1

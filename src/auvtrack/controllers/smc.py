@@ -51,16 +51,15 @@ from dataclasses import replace
 import numpy as np
 from numba import njit
 
-from .._numerics import inertial_velocity, wrap_angle
+from .._numerics import inertial_velocity, tracking_error
 from ..vehicles.dynamics import N_VEHICLE_PARAMS
-from .base import Controller
+from .base import Controller, Stateless
 from .identifier import (
     MODEL_INERTIA,
     NOMINAL,
     NominalModel,
+    command_from_delta_m,
     known_dynamics,
-    nominal_model_force,
-    resolve_nominal,
 )
 from .options import SAMPLE_TIME, TAU_MAX, Entry, Option, Options
 
@@ -166,12 +165,10 @@ def smc_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
     # f_nom of eq. (6)/(7): R_dot nu - R M_nom^-1 (C nu + D nu), d left out
     known_dynamics(p, P_VP, True, p[P_MODEL] > 0.5, psi, nu_m, fk)
     om0, om1, om2 = inertial_velocity(cp, sp, nu_m)  # omega = R(psi) nu, eq. (6)
+    errors = tracking_error(eta_m, ref, om0, om1, om2)
     for k in range(3):
-        om = om0 if k == 0 else (om1 if k == 1 else om2)
-        e = eta_m[k] - ref[k]
-        if k == 2:
-            e = wrap_angle(e)
-        ed = om - ref[3 + k]
+        e = errors[k]
+        ed = errors[3 + k]
         lam = p[P_LAMBDA + k]
         s = lam * e + ed  # sliding variable, eq. (4)
         z = s / p[P_PHI + k]
@@ -180,13 +177,10 @@ def smc_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
         diag[6 + k] = ref[6 + k] - lam * ed - fk[k] - p[P_K + k] * s - p[P_ETA + k] * sat
         diag[k] = s
         diag[3 + k] = fk[k]
-    # tau = M_nom R^T delta_m (inverse of eq. 6's delta_m = R M^-1 tau)
-    tau_cmd[0], tau_cmd[1], tau_cmd[2] = nominal_model_force(
-        p, P_VP, cp, sp, diag[6], diag[7], diag[8]
-    )
+    command_from_delta_m(p, P_VP, cp, sp, diag, tau_cmd)  # tau = M_nom R^T delta_m
 
 
-class SMCController(NominalModel, Controller):
+class SMCController(NominalModel, Stateless, Controller):
     """Boundary-layer sliding-mode control on s = Lambda e + e' with the nominal model.
 
     delta_m = eta_d'' - Lambda e' - f_nom - K s - eta sat(s / phi),
@@ -208,10 +202,3 @@ class SMCController(NominalModel, Controller):
     diagnostics = (("s", 3), ("f_hat", 3), ("delta_m", 3))
     options = OPTIONS
     params = PARAMS
-
-    def setup(self) -> None:
-        resolve_nominal(self)
-
-    def initial_state(self, eta, nu) -> np.ndarray:
-        """No internal state: a single unused entry (numba needs a typed array)."""
-        return np.zeros(1)
