@@ -347,6 +347,33 @@ def nominal_diagonal(ctrl):
     return ctrl.nominal_inertia
 
 
+def actor_critic_rates(suffix: str, critic_doc: str, actor_doc: str) -> tuple[Option, Option]:
+    """``critic_rate<suffix>`` gamma_c = 1 and ``actor_rate<suffix>`` gamma_a = 2 of one pair
+    of the simplified laws: this library's choice, gamma_a > gamma_c so the actor settles
+    between 0 and the critic (module docstring)."""
+    n = suffix.lstrip("_")
+    return (
+        Option(
+            f"critic_rate{suffix}",
+            1.0,
+            symbol=f"gamma_c{n}",
+            doc=critic_doc,
+            ge=0.0,
+            le=1.0e3,
+            search=(0.1, 10.0),
+        ),
+        Option(
+            f"actor_rate{suffix}",
+            2.0,
+            symbol=f"gamma_a{n}",
+            doc=actor_doc,
+            ge=0.0,
+            le=1.0e3,
+            search=(0.2, 20.0),
+        ),
+    )
+
+
 IDENTIFIER_OPTIONS = Options(
     Option(
         "identifier",
