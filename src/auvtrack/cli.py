@@ -197,6 +197,32 @@ def _iae_or_none(res, t0):
         return None
 
 
+# --- options several commands share: one declaration each, the help text per command ----
+def _out_option(default: str, help: str) -> Any:
+    """``--out/-o DIR``, the output folder of a command (``help``: what it writes there)."""
+    return typer.Option(default, "--out", "-o", metavar="DIR", help=help)
+
+
+def _workers_option(help: str = "Worker processes (default: all CPUs).") -> Any:
+    """``--workers/-j N``: worker processes, at least 1; none = all CPUs."""
+    return typer.Option(None, "--workers", "-j", min=1, help=help)
+
+
+def _resume_option(help: str) -> Any:
+    """``--resume``: go on from what a command already wrote into ``--out``."""
+    return typer.Option(False, "--resume", help=help)
+
+
+def _samples_option(help: str) -> Any:
+    """``--samples N``: overrides a campaign's number of samples, at least 1."""
+    return typer.Option(None, "--samples", min=1, help=help)
+
+
+def _duration_option(help: str) -> Any:
+    """``--duration SECONDS``: overrides simulation.duration."""
+    return typer.Option(None, "--duration", metavar="SECONDS", help=help)
+
+
 def _fmt(v: float | None) -> str:
     return "n/a" if v is None or not math.isfinite(v) else f"{v:.4g}"
 
@@ -206,12 +232,9 @@ def run(
     config: Path | None = typer.Argument(
         None, help=CONFIG_HELP, show_default=False, metavar="CONFIG.toml"
     ),
-    out: str = typer.Option(
+    out: str = _out_option(
         "results/run",
-        "--out",
-        "-o",
-        metavar="DIR",
-        help="Output folder (created): metrics.json, metrics.csv, "
+        "Output folder (created): metrics.json, metrics.csv, "
         "timeseries.npz, timeseries.mat, config.toml and figures.",
     ),
     figures: bool = typer.Option(
@@ -342,12 +365,9 @@ def check(
 
 @app.command()
 def reproduce(
-    out: str = typer.Option(
+    out: str = _out_option(
         "results",
-        "--out",
-        "-o",
-        metavar="DIR",
-        help="Output folder (created): the paper's tables, figures and report.",
+        "Output folder (created): the paper's tables, figures and report.",
     ),
     duration: float = typer.Option(
         90.0,
@@ -370,9 +390,7 @@ def reproduce(
     tune_trials: int = typer.Option(
         50, "--tune-trials", min=1, help="Trials per controller with --tuned."
     ),
-    workers: int | None = typer.Option(
-        None, "--workers", "-j", min=1, help="Worker processes of the tuning."
-    ),
+    workers: int | None = _workers_option("Worker processes of the tuning."),
 ):
     """Run the paper's experiment (Section 4) and write Tables 1 and 2, the figures and a report."""
     if not math.isfinite(duration) or duration <= 0:
@@ -424,20 +442,13 @@ def sweep(
         metavar="N|N-M|N,M,...",
         help="Seeds per grid point (Monte Carlo over the sensor noise), e.g. 0-99.",
     ),
-    out: str = typer.Option(
+    out: str = _out_option(
         "results/sweep",
-        "--out",
-        "-o",
-        metavar="DIR",
-        help="Output folder: cases.jsonl and cases.csv, appended as each "
+        "Output folder: cases.jsonl and cases.csv, appended as each "
         "case finishes, and summary.csv.",
     ),
-    workers: int | None = typer.Option(
-        None,
-        "--workers",
-        "-j",
-        min=1,
-        help="Threads running the cases, many cases per compiled call (default: all CPUs).",
+    workers: int | None = _workers_option(
+        "Threads running the cases, many cases per compiled call (default: all CPUs)."
     ),
     scheduler: str | None = typer.Option(
         None,
@@ -447,11 +458,9 @@ def sweep(
         "(tcp://host:8786), or local:N to start a local cluster of N worker processes. "
         'Needs pip install "auvtrack[dask]".',
     ),
-    resume: bool = typer.Option(
-        False,
-        "--resume",
-        help="Skip cases already in DIR/cases.jsonl (the same sweep: "
-        "config, --set and --seeds unchanged).",
+    resume: bool = _resume_option(
+        "Skip cases already in DIR/cases.jsonl (the same sweep: "
+        "config, --set and --seeds unchanged)."
     ),
     metric: str = typer.Option(
         "iae_x",
@@ -587,6 +596,12 @@ class _CaseProgress:
     def close(self) -> None:
         self.bar.stop()
 
+    def __enter__(self) -> _CaseProgress:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
 
 def _print_rich_table(title: str, header: list, rows: list) -> None:
     table = Table(title=title, title_justify="left")
@@ -606,27 +621,18 @@ def _compact(table, keep):
 @app.command()
 def campaign(
     config: Path = typer.Argument(..., help=CAMPAIGN_HELP, metavar="CONFIG.toml"),
-    out: str = typer.Option(
+    out: str = _out_option(
         "results/campaign",
-        "--out",
-        "-o",
-        metavar="DIR",
-        help="Output folder: samples.jsonl (appended as each run "
+        "Output folder: samples.jsonl (appended as each run "
         "finishes), samples.parquet/.csv, summary, paired table, "
         "figures, report.html.",
     ),
-    workers: int | None = typer.Option(
-        None, "--workers", "-j", min=1, help="Worker processes (default: all CPUs)."
+    workers: int | None = _workers_option(),
+    resume: bool = _resume_option(
+        "Keep the finished runs of the same campaign in DIR and run the rest."
     ),
-    resume: bool = typer.Option(
-        False,
-        "--resume",
-        help="Keep the finished runs of the same campaign in DIR and run the rest.",
-    ),
-    samples: int | None = typer.Option(None, "--samples", min=1, help="Override campaign.samples."),
-    duration: float | None = typer.Option(
-        None, "--duration", metavar="SECONDS", help="Override simulation.duration (a quick look)."
-    ),
+    samples: int | None = _samples_option("Override campaign.samples."),
+    duration: float | None = _duration_option("Override simulation.duration (a quick look)."),
 ):
     """Compare controllers over sampled plants and environments, paired, with confidence."""
     from .campaign import parse_campaign, run_campaign
@@ -642,20 +648,18 @@ def campaign(
         markup=False,
     )
     start = time.perf_counter()
-    bar = _CaseProgress("campaign")
-    try:
-        result = run_campaign(spec, folder, workers=workers, resume=resume, progress=bar)
-    except KeyboardInterrupt:
-        bar.close()
-        stderr.print(
-            f"auvtrack: interrupted; every finished run is in {folder / 'samples.jsonl'}"
-            f"; rerun with --resume to go on",
-            markup=False,
-            soft_wrap=True,
-        )
-        raise typer.Exit(130) from None
-    finally:
-        bar.close()
+    with _CaseProgress("campaign") as bar:
+        try:
+            result = run_campaign(spec, folder, workers=workers, resume=resume, progress=bar)
+        except KeyboardInterrupt:
+            bar.close()
+            stderr.print(
+                f"auvtrack: interrupted; every finished run is in {folder / 'samples.jsonl'}"
+                f"; rerun with --resume to go on",
+                markup=False,
+                soft_wrap=True,
+            )
+            raise typer.Exit(130) from None
     if result.resumed:
         stdout.print(
             f"resumed: {result.resumed} runs were already done"
@@ -718,28 +722,17 @@ def tune(
     trials: int = typer.Option(
         50, "--trials", "-n", min=1, help="Finished trials the study should hold."
     ),
-    out: str = typer.Option(
+    out: str = _out_option(
         "results/tune",
-        "--out",
-        "-o",
-        metavar="DIR",
-        help="Output folder: study.db (Optuna SQLite), best.toml, "
+        "Output folder: study.db (Optuna SQLite), best.toml, "
         "trials.csv, history.png, importance.png.",
     ),
-    workers: int | None = typer.Option(
-        None, "--workers", "-j", min=1, help="Worker processes (default: all CPUs)."
+    workers: int | None = _workers_option(),
+    resume: bool = _resume_option(
+        "Continue the study in DIR (other processes may add trials to it at the same time)."
     ),
-    resume: bool = typer.Option(
-        False,
-        "--resume",
-        help="Continue the study in DIR (other processes may add trials to it at the same time).",
-    ),
-    samples: int | None = typer.Option(
-        None, "--samples", min=1, help="Training samples per trial (tune.samples)."
-    ),
-    duration: float | None = typer.Option(
-        None, "--duration", metavar="SECONDS", help="Override simulation.duration."
-    ),
+    samples: int | None = _samples_option("Training samples per trial (tune.samples)."),
+    duration: float | None = _duration_option("Override simulation.duration."),
     eval_samples: int | None = typer.Option(
         None,
         "--eval-samples",
@@ -758,22 +751,15 @@ def tune(
     # no folder lock: several processes (or machines) may add trials to one study.db
     folder, _ = _prepare_out(out, "auvtrack tune", lock=False)
     start = time.perf_counter()
+    run: dict[str, Any] = {
+        "workers": workers,
+        "resume": resume,
+        "samples": samples,
+        "duration": duration,
+    }
     if all_:
-        bar = _CaseProgress("tuning")
-        try:
-            res = tune_all(
-                data,
-                trials,
-                folder,
-                workers=workers,
-                resume=resume,
-                samples=samples,
-                duration=duration,
-                eval_samples=eval_samples,
-                progress=bar,
-            )
-        finally:
-            bar.close()
+        with _CaseProgress("tuning") as bar:
+            res = tune_all(data, trials, folder, **run, eval_samples=eval_samples, progress=bar)
         _print_rich_table(
             "Each controller tuned equally, held-out evaluation (mean [95 % CI])",
             *_compact(res["report"]["summary_table"], keep=(0, 1, 2, 6, 7)),
@@ -786,21 +772,8 @@ def tune(
         )
         return
     assert controller is not None  # exactly one of --controller and --all, checked above
-    bar = _CaseProgress(f"tuning {controller}")
-    try:
-        res = _tune(
-            data,
-            controller,
-            trials,
-            folder,
-            workers=workers,
-            resume=resume,
-            samples=samples,
-            duration=duration,
-            progress=bar,
-        )
-    finally:
-        bar.close()
+    with _CaseProgress(f"tuning {controller}") as bar:
+        res = _tune(data, controller, trials, folder, **run, progress=bar)
     study = res["study"]
     _print_rich_table(
         f"Best of {len(study.trials)} trials: cost {res['best_value']:.5g}",
