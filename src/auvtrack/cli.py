@@ -143,6 +143,31 @@ def _prepare_out(text: str, what: str, *, lock: bool = True) -> tuple[Path, obje
     return out, FolderLock(out, field="--out", what=what).acquire()
 
 
+def _start_bar(console: Console, counter, *, eta_label: bool = False) -> Progress:
+    """A started, transient rich progress bar on ``console``: description, bar, ``counter``
+    (a column: percentage or m/n), elapsed time, ("ETA") remaining time."""
+    from rich.progress import (
+        BarColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    bar = Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        counter,
+        TimeElapsedColumn(),
+        *([TextColumn("ETA")] if eta_label else []),
+        TimeRemainingColumn(),
+        console=console,
+        transient=True,
+    )
+    bar.start()
+    return bar
+
+
 class _DelayedProgress:
     """A rich progress bar that appears only once the run has taken ``delay`` seconds, and only
     on a terminal."""
@@ -161,24 +186,9 @@ class _DelayedProgress:
                 or not self.console.is_terminal
             ):  # a log or a pipe gets no bar
                 return
-            from rich.progress import (
-                BarColumn,
-                Progress,
-                TextColumn,
-                TimeElapsedColumn,
-                TimeRemainingColumn,
-            )
+            from rich.progress import TextColumn
 
-            self.bar = Progress(
-                TextColumn("{task.description}"),
-                BarColumn(),
-                TextColumn("{task.percentage:>3.0f}%"),
-                TimeElapsedColumn(),
-                TimeRemainingColumn(),
-                console=self.console,
-                transient=True,
-            )
-            self.bar.start()
+            self.bar = _start_bar(self.console, TextColumn("{task.percentage:>3.0f}%"))
             self.task = self.bar.add_task(self.label, total=1.0)
         if self.task is not None:
             self.bar.update(self.task, completed=fraction)
@@ -568,27 +578,10 @@ class _CaseProgress:
     """Progress over a known number of cases, with ETA, on stderr."""
 
     def __init__(self, label: str):
-        from rich.progress import (
-            BarColumn,
-            MofNCompleteColumn,
-            Progress,
-            TextColumn,
-            TimeElapsedColumn,
-            TimeRemainingColumn,
-        )
+        from rich.progress import MofNCompleteColumn
 
-        self.bar = Progress(
-            TextColumn("{task.description}"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TimeElapsedColumn(),
-            TextColumn("ETA"),
-            TimeRemainingColumn(),
-            console=stderr,
-            transient=True,
-        )
+        self.bar = _start_bar(stderr, MofNCompleteColumn(), eta_label=True)
         self.task = self.bar.add_task(label, total=None)
-        self.bar.start()
 
     def __call__(self, done: int, total: int) -> None:
         self.bar.update(self.task, completed=done, total=total)

@@ -258,20 +258,3 @@ def inertia_sensitivity_figure(rows, fit, paper_values, *, default_scale: float 
     fig = _finish(fig, "IAE against the initial inertia estimate M̂(0) (proposed)")
     fig.subplots_adjust(hspace=0.35, wspace=0.3)
     return fig
-
-
-__all__ = [
-    "paper_figures",
-    "fig02_trajectories",
-    "fig03_tracking_errors",
-    "fig04_error_derivatives",
-    "fig05_comprehensive_error",
-    "fig06_velocities",
-    "fig07_control_input",
-    "fig08_weight_norms",
-    "fig09_cost",
-    "fig10_bellman_error",
-    "fig11_noise_z",
-    "fig07b_aux_system",
-    "inertia_sensitivity_figure",
-]
