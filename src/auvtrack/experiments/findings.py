@@ -12,6 +12,26 @@ from .tables import fmt
 
 
 # --------------------------------------------------------------------------- findings
+def _iae(row: dict, key: str = "iae") -> list[float]:
+    """``row[f"{key}_{c}"]`` per channel (x, y, psi)."""
+    return [row[f"{key}_{c}"] for c in CHANNELS]
+
+
+def _ratio(row: dict, base: dict) -> list[float]:
+    """IAE / IAE of ``base`` per channel."""
+    return [v / b for v, b in zip(_iae(row), _iae(base), strict=True)]
+
+
+def _change(row: dict, base: dict) -> list[float]:
+    """100 (IAE / IAE of ``base`` - 1) [%] per channel."""
+    return [100 * (r - 1) for r in _ratio(row, base)]
+
+
+def _listed(values, spec: str) -> str:
+    """``values`` formatted by ``spec`` (a str.format field such as "{:+.1f} %"), joined by ", "."""
+    return ", ".join(spec.format(v) for v in values)
+
+
 def _order(values: dict) -> list[str]:
     return [k for k, v in sorted(values.items(), key=lambda kv: kv[1])]
 
@@ -95,9 +115,9 @@ def findings(tables: dict, records: dict) -> list[str]:
             if all(math.isfinite(v) for v in a):
                 out.append(
                     f"Sensor noise changed the {LABELS[k]} IAE by "
-                    + ", ".join(f"{100 * v:+.1f} %" for v in a)
+                    + _listed((100 * v for v in a), "{:+.1f} %")
                     + " (x, y, ψ); the paper's Table 2 vs Table 1: "
-                    + ", ".join(f"{100 * v:+.1f} %" for v in b)
+                    + _listed((100 * v for v in b), "{:+.1f} %")
                     + "."
                 )
     ns = [
@@ -108,10 +128,7 @@ def findings(tables: dict, records: dict) -> list[str]:
     if ns:
         out.append(
             "Noise magnitude (not given in the paper): the proposed IAE changes by "
-            + "; ".join(
-                f"×{r['scale']:g}: " + ", ".join(f"{r[f'change_{c}']:+.1f} %" for c in CHANNELS)
-                for r in ns
-            )
+            + "; ".join(f"×{r['scale']:g}: " + _listed(_iae(r, "change"), "{:+.1f} %") for r in ns)
             + " (x, y, ψ) against no noise; the paper's Table 2 against Table 1: "
             + ", ".join(
                 f"{100 * (PAPER_TABLE2['proposed'][i] / PAPER_TABLE1['proposed'][i] - 1):+.1f} %"
@@ -138,7 +155,7 @@ def findings(tables: dict, records: dict) -> list[str]:
             s = (
                 "Information-matched row: starting the proposed controller from M̂(0) = M "
                 "changes its IAE by "
-                + ", ".join(f"{100 * (m[f'iae_{c}'] / p[f'iae_{c}'] - 1):+.1f} %" for c in CHANNELS)
+                + _listed(_change(m, p), "{:+.1f} %")
                 + " (x, y, ψ) relative to the default M̂(0)"
             )
             for k in ("l-orl", "b-orl"):
@@ -182,11 +199,9 @@ def findings(tables: dict, records: dict) -> list[str]:
             s = (
                 "Ablation: adding the compensation −Λη̇_e − f̂ + η̈_d to the proposed law "
                 "(no model information) gives IAE "
-                + ", ".join(f"{c_[f'iae_{c}']:.3g}" for c in CHANNELS)
+                + _listed(_iae(c_), "{:.3g}")
                 + " (x, y, ψ), "
-                + ", ".join(
-                    f"{100 * (c_[f'iae_{c}'] / p_[f'iae_{c}'] - 1):+.0f} %" for c in CHANNELS
-                )
+                + _listed(_change(c_, p_), "{:+.0f} %")
                 + " against the printed law"
             )
             for k in ("l-orl", "b-orl"):
@@ -205,11 +220,11 @@ def findings(tables: dict, records: dict) -> list[str]:
         if nk in ab and k in ab and all(math.isfinite(ab[nk][f"iae_{c}"]) for c in CHANNELS):
             out.append(
                 f"Ablation: {LABELS[k]} without its identifier gives IAE "
-                + ", ".join(f"{ab[nk][f'iae_{c}']:.3g}" for c in CHANNELS)
+                + _listed(_iae(ab[nk]), "{:.3g}")
                 + " (x, y, ψ), "
-                + ", ".join(f"{ab[nk][f'iae_{c}'] / ab[k][f'iae_{c}']:.1f}×" for c in CHANNELS)
+                + _listed(_ratio(ab[nk], ab[k]), "{:.1f}×")
                 + " its default; the proposed controller's is "
-                + ", ".join(f"{ab['proposed'][f'iae_{c}']:.3g}" for c in CHANNELS)
+                + _listed(_iae(ab["proposed"]), "{:.3g}")
                 + "."
             )
     sens = [r for r in tables.get("sensitivity", []) if r["status"] == "ok"]
@@ -232,10 +247,10 @@ def findings(tables: dict, records: dict) -> list[str]:
         out.append(f"Sensitivity run {r['option']} = {r['value']} ended {r['status']}.")
     for k in (spec.name for spec in RUNS if spec.group == "classical"):
         if k in ex and ex[k]["status"] == "ok" and "proposed" in ex:
-            ratios = [ex[k][f"iae_{c}"] / ex["proposed"][f"iae_{c}"] for c in CHANNELS]
+            ratios = _ratio(ex[k], ex["proposed"])
             out.append(
                 f"{ex[k]['method']} (classical, no paper value): IAE "
-                + ", ".join(f"{ex[k][f'iae_{c}']:.4g}" for c in CHANNELS)
+                + _listed(_iae(ex[k]), "{:.4g}")
                 + " (x, y, ψ), i.e. "
                 + ", ".join(f"{fmt(v, 3)}×" for v in ratios)
                 + " the proposed controller's."
@@ -251,7 +266,7 @@ def in_short(tables: dict) -> str:
     if prop and all(math.isfinite(prop[f"ratio_{c}"]) for c in CHANNELS):
         parts.append(
             "Our proposed controller gives "
-            + ", ".join(f"{prop[f'ratio_{c}']:.2f}×" for c in CHANNELS)
+            + _listed(_iae(prop, "ratio"), "{:.2f}×")
             + " the paper's Table 1 IAE (x, y, ψ)."
         )
     matches = 0
@@ -277,9 +292,7 @@ def in_short(tables: dict) -> str:
         parts.append(
             "Adding the compensation that law (42) lacks changes the proposed "
             "controller's IAE by "
-            + ", ".join(
-                f"{100 * (comp[f'iae_{c}'] / prop[f'iae_{c}'] - 1):+.0f} %" for c in CHANNELS
-            )
+            + _listed(_change(comp, prop), "{:+.0f} %")
             + " (see the ablations)."
         )
     return " ".join(parts)

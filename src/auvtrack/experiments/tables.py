@@ -173,6 +173,19 @@ SENSITIVITY_COLUMNS = [
 ]
 
 
+def _with_change(row: dict, rec: dict, base: dict | None) -> dict:
+    """``row`` plus ``iae_<c>`` of run ``rec`` and ``change_<c>`` = 100 (IAE / IAE of ``base``
+    - 1) [%] per channel; NaN where either IAE is missing or ``base`` is None."""
+    for i, c in enumerate(CHANNELS):
+        v = _num(rec["iae"][i])
+        b = _num(base["iae"][i]) if base else float("nan")
+        row[f"iae_{c}"] = v
+        row[f"change_{c}"] = (
+            100 * (v / b - 1) if math.isfinite(v) and math.isfinite(b) else float("nan")
+        )
+    return row
+
+
 def _sensitivity(records: dict, runs=RUNS) -> list[dict]:
     base = records.get("proposed")
     rows = []
@@ -188,14 +201,7 @@ def _sensitivity(records: dict, runs=RUNS) -> list[dict]:
             "why": spec.note,
             "status": rec["status"],
         }
-        for i, c in enumerate(CHANNELS):
-            v = _num(rec["iae"][i])
-            b = _num(base["iae"][i]) if base else float("nan")
-            row[f"iae_{c}"] = v
-            row[f"change_{c}"] = (
-                100 * (v / b - 1) if math.isfinite(v) and math.isfinite(b) else float("nan")
-            )
-        rows.append(row)
+        rows.append(_with_change(row, rec, base))
     return rows
 
 
@@ -224,12 +230,5 @@ def _noise_scale(records: dict) -> list[dict]:
                 "scale": scale,
                 "status": rec["status"],
             }
-            for i, c in enumerate(CHANNELS):
-                v = _num(rec["iae"][i])
-                b = _num(clean["iae"][i]) if clean else float("nan")
-                row[f"iae_{c}"] = v
-                row[f"change_{c}"] = (
-                    100 * (v / b - 1) if math.isfinite(v) and math.isfinite(b) else float("nan")
-                )
-            rows.append(row)
+            rows.append(_with_change(row, rec, clean))
     return rows
