@@ -13,8 +13,8 @@ import io
 import math
 from pathlib import Path
 
-from ..experiments.report import _html, _md
 from ..experiments.tables import fmt
+from ..io.blocks import render_html, render_markdown
 from ..plots import LABELS
 from .log import atomic_write
 from .runner import CampaignResult, row_columns
@@ -147,7 +147,7 @@ def failure_table(failures: list[dict]) -> tuple[list, list]:
 
 
 def _md_table(header, rows) -> str:
-    return _md([("table", header, rows)])
+    return render_markdown([("table", header, rows)])
 
 
 def write_outputs(
@@ -195,8 +195,8 @@ def write_outputs(
         title=title,
         intro=intro,
     )
-    files.append(atomic_write(out / "report.md", _md(blocks)))
-    files.append(atomic_write(out / "report.html", _html(blocks, f"auvtrack: {title}")))
+    files.append(atomic_write(out / "report.md", render_markdown(blocks)))
+    files.append(atomic_write(out / "report.html", render_html(blocks, f"auvtrack: {title}")))
     return {
         "files": files,
         "parquet": parquet is not None,

@@ -8,17 +8,16 @@ scenario's ``describe()``; nothing is typed in by hand.
 
 from __future__ import annotations
 
-import base64
 import datetime as _dt
-import html
 from pathlib import Path
 
 import numpy as np
 
 from ..controllers import CONTROLLERS
 from ..io import write_text
+from ..io.blocks import render_html, render_markdown
 from ..scenarios import paper_noise
-from ..vehicles import paper_auv
+from ..vehicles import dynamics, paper_auv
 from .findings import in_short
 from .runs import IAE_T0, RUNS
 from .tables import (
@@ -31,22 +30,14 @@ from .tables import (
     fmt,
 )
 
-DAMPING_BASIS = ("1", "|u|", "|v|", "|r|", "u²", "v²", "r²")
-DISTURBANCE_BASIS = (
-    "1",
-    "u",
-    "v",
-    "r",
-    "u²",
-    "v²",
-    "r²",
-    "u³",
-    "v³",
-    "r³",
-    "sin u",
-    "sin v",
-    "sin r",
-)
+
+def _superscripts(term: str) -> str:
+    """A basis term as the report prints it: u^2 as u²."""
+    return term.replace("^2", "²").replace("^3", "³")
+
+
+DAMPING_BASIS = tuple(map(_superscripts, dynamics.DAMPING_BASIS))
+DISTURBANCE_BASIS = tuple(map(_superscripts, dynamics.DISTURBANCE_BASIS))
 
 # The open points of docs/design.md §3: (open point, settings keys of the proposed controller, why)
 OPEN_POINTS = (
@@ -162,6 +153,11 @@ def _kv_rows(d: dict, prefix="") -> list[list[str]]:
 
 def _table_block(rows: list[dict], columns) -> tuple:
     return ("table", [h for _, h in columns], [[fmt(r.get(k)) for k, _ in columns] for r in rows])
+
+
+def _table_section(title: str, text: str, rows: list[dict], columns) -> list[tuple]:
+    """A report section: heading ``title``, paragraph ``text``, the table of ``rows``."""
+    return [("h2", title), ("p", text), _table_block(rows, columns)]
 
 
 def build_blocks(
@@ -327,77 +323,65 @@ def build_blocks(
         B.append(("table", ["setting", "value"], _kv_rows(ctrl)))
 
     # ---- tables
-    B.append(("h2", "Table 1: IAE without noise"))
-    B.append(
-        (
-            "p",
-            f"IAE of eq. (48) from t0 = {fmt(timing['t0'])} s to the end, per channel; "
-            "ratio = ours / paper. The last row (information-matched) has no paper "
-            "value.",
-        )
+    B += _table_section(
+        "Table 1: IAE without noise",
+        f"IAE of eq. (48) from t0 = {fmt(timing['t0'])} s to the end, per channel; "
+        "ratio = ours / paper. The last row (information-matched) has no paper "
+        "value.",
+        tables["table1"],
+        TABLE1_COLUMNS,
     )
-    B.append(_table_block(tables["table1"], TABLE1_COLUMNS))
     if tables.get("tuned"):
         from .tuned import tuned_blocks
 
         B += tuned_blocks(tables["tuned"])
     B.append(("h2", "Table 2: IAE with sensor noise (Remark 6)"))
     B.append(_table_block(tables["table2"], TABLE1_COLUMNS))
-    B.append(("h2", "Noise magnitude"))
-    B.append(
-        (
-            "p",
-            "Remark 6 gives no magnitude for its sensor noise. The same 50–55 s window "
-            "with the default standard deviations multiplied by 1, 3 and 10; change = "
-            "IAE / IAE without noise − 1.",
-        )
+    B += _table_section(
+        "Noise magnitude",
+        "Remark 6 gives no magnitude for its sensor noise. The same 50–55 s window "
+        "with the default standard deviations multiplied by 1, 3 and 10; change = "
+        "IAE / IAE without noise − 1.",
+        tables["noise_scale"],
+        NOISE_COLUMNS,
     )
-    B.append(_table_block(tables["noise_scale"], NOISE_COLUMNS))
-    B.append(("h2", "IAE reductions claimed in Section 4"))
-    B.append(
-        (
-            "p",
-            "The paper's percentages are (IAE_other − IAE_proposed) / IAE_proposed "
-            "(e.g. (2.237 − 1.547) / 1.547 = 44.6 %); the column 'paper Table 1 by "
-            "formula' recomputes them from its Table 1, 'ours' from our Table 1. The "
-            "last two columns give the usual reduction relative to the other "
-            "controller, (IAE_other − IAE_proposed) / IAE_other.",
-        )
+    B += _table_section(
+        "IAE reductions claimed in Section 4",
+        "The paper's percentages are (IAE_other − IAE_proposed) / IAE_proposed "
+        "(e.g. (2.237 − 1.547) / 1.547 = 44.6 %); the column 'paper Table 1 by "
+        "formula' recomputes them from its Table 1, 'ours' from our Table 1. The "
+        "last two columns give the usual reduction relative to the other "
+        "controller, (IAE_other − IAE_proposed) / IAE_other.",
+        tables["reductions"],
+        REDUCTION_COLUMNS,
     )
-    B.append(_table_block(tables["reductions"], REDUCTION_COLUMNS))
-    B.append(("h2", "Where the difference comes from (ablations, not in the paper)"))
-    B.append(
-        (
-            "p",
-            f"IAE from t0 = {fmt(timing['t0'])} s. Each variant changes one thing; "
-            "their settings are listed under Controllers.",
-        )
+    B += _table_section(
+        "Where the difference comes from (ablations, not in the paper)",
+        f"IAE from t0 = {fmt(timing['t0'])} s. Each variant changes one thing; "
+        "their settings are listed under Controllers.",
+        tables["ablation"],
+        ABLATION_COLUMNS,
     )
-    B.append(_table_block(tables["ablation"], ABLATION_COLUMNS))
-    B.append(("h2", "Sensitivity to the choices the paper leaves open"))
-    B.append(
-        (
-            "p",
-            "The proposed controller with one open choice changed at a time; change = "
-            "IAE / IAE of the default run − 1. The defaults are in the table 'Defaults "
-            "where the paper is silent'.",
-        )
+    B += _table_section(
+        "Sensitivity to the choices the paper leaves open",
+        "The proposed controller with one open choice changed at a time; change = "
+        "IAE / IAE of the default run − 1. The defaults are in the table 'Defaults "
+        "where the paper is silent'.",
+        tables["sensitivity"],
+        SENSITIVITY_COLUMNS,
     )
-    B.append(_table_block(tables["sensitivity"], SENSITIVITY_COLUMNS))
     B += reading_mod.sensitivity_blocks(reading, figures=figures)
     B += reading_mod.blocks(reading, figures=figures)
-    B.append(("h2", "All controllers, all metrics"))
-    B.append(
-        (
-            "p",
-            f"iae_* from t0 = {fmt(timing['t0'])} s, iae0_* from 0 s, ise (squared "
-            "error integral), rms, peak |error| over [t0, end]; energy = ∫‖τ‖² dt of "
-            "the applied input from 0 s; saturated_* = fraction of samples where the "
-            "command exceeds the limit; wall = wall-clock time of the run (includes "
-            "compilation for the first run of each controller in a cold process).",
-        )
+    B += _table_section(
+        "All controllers, all metrics",
+        f"iae_* from t0 = {fmt(timing['t0'])} s, iae0_* from 0 s, ise (squared "
+        "error integral), rms, peak |error| over [t0, end]; energy = ∫‖τ‖² dt of "
+        "the applied input from 0 s; saturated_* = fraction of samples where the "
+        "command exceeds the limit; wall = wall-clock time of the run (includes "
+        "compilation for the first run of each controller in a cold process).",
+        tables["table_extra"],
+        EXTRA_COLUMNS,
     )
-    B.append(_table_block(tables["table_extra"], EXTRA_COLUMNS))
 
     # ---- figures
     B.append(("h2", "Figures"))
@@ -419,86 +403,6 @@ def build_blocks(
     B.append(("table", ["run", "status", "t_stop [s]", "wall [s]", "message"], rows))
     B.append(("p", "Each run's metrics and settings are in runs/<name>.json."))
     return B
-
-
-# --------------------------------------------------------------------------- renderers
-def _md(blocks) -> str:
-    out = []
-    for b in blocks:
-        kind = b[0]
-        if kind in ("h1", "h2", "h3"):
-            out.append("#" * int(kind[1]) + " " + b[1])
-        elif kind == "p":
-            out.append(b[1])
-        elif kind == "ul":
-            out.append("\n".join(f"- {x}" for x in b[1]))
-        elif kind == "table":
-            header, rows = b[1], b[2]
-            esc = [[str(c).replace("|", "\\|") for c in r] for r in rows]
-            out.append(
-                "\n".join(
-                    [
-                        "| " + " | ".join(header) + " |",
-                        "|" + "|".join("---" for _ in header) + "|",
-                        *("| " + " | ".join(r) + " |" for r in esc),
-                    ]
-                )
-            )
-        elif kind == "img":
-            out.append(f"![{b[2]}]({b[1].name})")
-    return "\n\n".join(out) + "\n"
-
-
-CSS = """
-body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;max-width:1100px;
-margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
-h1{font-size:1.6em;border-bottom:2px solid #333}h2{margin-top:1.6em;border-bottom:1px solid #ccc}
-table{border-collapse:collapse;margin:.8em 0;font-size:.85em;display:block;overflow-x:auto}
-th,td{border:1px solid #ccc;padding:3px 7px;text-align:left;vertical-align:top}
-td.n{text-align:right;white-space:nowrap}th{background:#f0f0f0}
-figure{margin:1.2em 0}figure img{max-width:100%;border:1px solid #ddd}
-figcaption{font-size:.9em;color:#555}li{margin:.3em 0}
-"""
-
-
-def _td(cell) -> str:
-    """A table cell; numbers (and their placeholders) right-aligned, text left and wrapped."""
-    text = str(cell)
-    try:
-        float(text.replace("%", ""))
-        numeric = True
-    except ValueError:
-        numeric = text in ("—", "n/a", "")
-    return f'<td class="n">{html.escape(text)}</td>' if numeric else f"<td>{html.escape(text)}</td>"
-
-
-def _html(blocks, title) -> str:
-    out = [
-        "<!DOCTYPE html>",
-        '<html lang="en"><head><meta charset="utf-8">',
-        f"<title>{html.escape(title)}</title><style>{CSS}</style></head><body>",
-    ]
-    for b in blocks:
-        kind = b[0]
-        if kind in ("h1", "h2", "h3"):
-            out.append(f"<{kind}>{html.escape(b[1])}</{kind}>")
-        elif kind == "p":
-            out.append(f"<p>{html.escape(b[1])}</p>")
-        elif kind == "ul":
-            out.append("<ul>" + "".join(f"<li>{html.escape(x)}</li>" for x in b[1]) + "</ul>")
-        elif kind == "table":
-            head = "".join(f"<th>{html.escape(h)}</th>" for h in b[1])
-            rows = "".join("<tr>" + "".join(_td(c) for c in r) + "</tr>" for r in b[2])
-            out.append(f"<table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>")
-        elif kind == "img":
-            data = base64.b64encode(Path(b[1]).read_bytes()).decode("ascii")
-            out.append(
-                f'<figure><img alt="{html.escape(b[2])}" '
-                f'src="data:image/png;base64,{data}"><figcaption>'
-                f"{html.escape(b[2])}</figcaption></figure>"
-            )
-    out.append("</body></html>")
-    return "\n".join(out)
 
 
 def write_report(
@@ -533,8 +437,8 @@ def write_report(
         reading=reading,
     )
     md_path, html_path = out / "report.md", out / "report.html"
-    write_text(md_path, _md(blocks))
-    write_text(html_path, _html(blocks, "auvtrack: reproduction of Li, Wang and Ma (2023)"))
+    write_text(md_path, render_markdown(blocks))
+    write_text(html_path, render_html(blocks, "auvtrack: reproduction of Li, Wang and Ma (2023)"))
     return [md_path, html_path]
 
 

@@ -16,6 +16,7 @@ from .atomic import (
     write_bytes,
     write_text,
 )
+from .blocks import render_html, render_markdown
 from .caselog import CaseLog, LogRepair, is_final
 from .lock import LOCK_NAME, FolderInUse, FolderLock
 from .reading import NotReadable, read_regular
@@ -45,4 +46,6 @@ __all__ = [
     "run_summary",
     "read_regular",
     "NotReadable",
+    "render_markdown",
+    "render_html",
 ]
