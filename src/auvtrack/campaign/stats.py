@@ -29,25 +29,19 @@ __all__ = [
 
 CONFIDENCE = 0.95
 N_RESAMPLES = 9999
+_AXES = ("x", "y", "psi")
 SUMMARY_METRICS = (
-    "iae_x",
-    "iae_y",
-    "iae_psi",
+    *(f"iae_{c}" for c in _AXES),
     "iae_sum",
-    "iae0_x",
-    "iae0_y",
-    "iae0_psi",
+    *(f"iae0_{c}" for c in _AXES),
     "iae0_sum",
-    "rms_x",
-    "rms_y",
-    "rms_psi",
-    "peak_x",
-    "peak_y",
-    "peak_psi",
+    *(f"{m}_{c}" for m in ("rms", "peak") for c in _AXES),
     "energy",
     "saturated_max",
     "z_final",
 )
+"""Metrics a campaign summarises: per channel (x, y, psi) and summed IAE from t0 and from 0,
+rms and peak error per channel, control energy, the largest saturated fraction, final z."""
 
 
 def bootstrap_ci(

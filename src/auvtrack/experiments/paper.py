@@ -50,12 +50,7 @@ from .runs import (
     run_one,
 )
 from .tables import (
-    ABLATION_COLUMNS,
-    EXTRA_COLUMNS,
-    NOISE_COLUMNS,
-    REDUCTION_COLUMNS,
-    SENSITIVITY_COLUMNS,
-    TABLE1_COLUMNS,
+    TABLE_COLUMNS,
     _extra,
     _iae_table,
     _noise_scale,
@@ -214,21 +209,12 @@ def _reproduce(
     tables["reductions"] = _reductions(tables["table1"])
     tables["table_extra"] = _extra(records, runs)
     tables.update(rd["tables"])
-    md = {
-        "table1": write_table(out, "table1", tables["table1"], TABLE1_COLUMNS),
-        "table2": write_table(out, "table2", tables["table2"], TABLE1_COLUMNS),
-        "reductions": write_table(out, "reductions", tables["reductions"], REDUCTION_COLUMNS),
-        "table_extra": write_table(out, "table_extra", tables["table_extra"], EXTRA_COLUMNS),
-        "ablation": write_table(out, "ablation", tables["ablation"], ABLATION_COLUMNS),
-        "sensitivity": write_table(out, "sensitivity", tables["sensitivity"], SENSITIVITY_COLUMNS),
-        "noise_scale": write_table(out, "noise_scale", tables["noise_scale"], NOISE_COLUMNS),
-        "noise_bandwidth": write_table(
-            out, "noise_bandwidth", tables["noise_bandwidth"], reading.NOISE_BANDWIDTH_COLUMNS
-        ),
-        "inertia_sweep": write_table(
-            out, "inertia_sweep", tables["inertia_sweep"], reading.INERTIA_COLUMNS
-        ),
+    columns = {
+        **TABLE_COLUMNS,
+        "noise_bandwidth": reading.NOISE_BANDWIDTH_COLUMNS,
+        "inertia_sweep": reading.INERTIA_COLUMNS,
     }
+    md = {name: write_table(out, name, tables[name], cols) for name, cols in columns.items()}
 
     def pick(group_names):
         return {records[n]["label"]: results[n] for n in group_names if n in results}

@@ -21,12 +21,7 @@ from ..vehicles import dynamics, paper_auv
 from .findings import in_short
 from .runs import IAE_T0, RUNS
 from .tables import (
-    ABLATION_COLUMNS,
-    EXTRA_COLUMNS,
-    NOISE_COLUMNS,
-    REDUCTION_COLUMNS,
-    SENSITIVITY_COLUMNS,
-    TABLE1_COLUMNS,
+    TABLE_COLUMNS,
     fmt,
 )
 
@@ -155,9 +150,9 @@ def _table_block(rows: list[dict], columns) -> tuple:
     return ("table", [h for _, h in columns], [[fmt(r.get(k)) for k, _ in columns] for r in rows])
 
 
-def _table_section(title: str, text: str, rows: list[dict], columns) -> list[tuple]:
-    """A report section: heading ``title``, paragraph ``text``, the table of ``rows``."""
-    return [("h2", title), ("p", text), _table_block(rows, columns)]
+def _table_section(title: str, text: str, tables: dict, name: str) -> list[tuple]:
+    """A report section: heading ``title``, paragraph ``text``, then the table ``name``."""
+    return [("h2", title), ("p", text), _table_block(tables[name], TABLE_COLUMNS[name])]
 
 
 def build_blocks(
@@ -328,22 +323,22 @@ def build_blocks(
         f"IAE of eq. (48) from t0 = {fmt(timing['t0'])} s to the end, per channel; "
         "ratio = ours / paper. The last row (information-matched) has no paper "
         "value.",
-        tables["table1"],
-        TABLE1_COLUMNS,
+        tables,
+        "table1",
     )
     if tables.get("tuned"):
         from .tuned import tuned_blocks
 
         B += tuned_blocks(tables["tuned"])
     B.append(("h2", "Table 2: IAE with sensor noise (Remark 6)"))
-    B.append(_table_block(tables["table2"], TABLE1_COLUMNS))
+    B.append(_table_block(tables["table2"], TABLE_COLUMNS["table2"]))
     B += _table_section(
         "Noise magnitude",
         "Remark 6 gives no magnitude for its sensor noise. The same 50–55 s window "
         "with the default standard deviations multiplied by 1, 3 and 10; change = "
         "IAE / IAE without noise − 1.",
-        tables["noise_scale"],
-        NOISE_COLUMNS,
+        tables,
+        "noise_scale",
     )
     B += _table_section(
         "IAE reductions claimed in Section 4",
@@ -352,23 +347,23 @@ def build_blocks(
         "formula' recomputes them from its Table 1, 'ours' from our Table 1. The "
         "last two columns give the usual reduction relative to the other "
         "controller, (IAE_other − IAE_proposed) / IAE_other.",
-        tables["reductions"],
-        REDUCTION_COLUMNS,
+        tables,
+        "reductions",
     )
     B += _table_section(
         "Where the difference comes from (ablations, not in the paper)",
         f"IAE from t0 = {fmt(timing['t0'])} s. Each variant changes one thing; "
         "their settings are listed under Controllers.",
-        tables["ablation"],
-        ABLATION_COLUMNS,
+        tables,
+        "ablation",
     )
     B += _table_section(
         "Sensitivity to the choices the paper leaves open",
         "The proposed controller with one open choice changed at a time; change = "
         "IAE / IAE of the default run − 1. The defaults are in the table 'Defaults "
         "where the paper is silent'.",
-        tables["sensitivity"],
-        SENSITIVITY_COLUMNS,
+        tables,
+        "sensitivity",
     )
     B += reading_mod.sensitivity_blocks(reading, figures=figures)
     B += reading_mod.blocks(reading, figures=figures)
@@ -379,8 +374,8 @@ def build_blocks(
         "the applied input from 0 s; saturated_* = fraction of samples where the "
         "command exceeds the limit; wall = wall-clock time of the run (includes "
         "compilation for the first run of each controller in a cold process).",
-        tables["table_extra"],
-        EXTRA_COLUMNS,
+        tables,
+        "table_extra",
     )
 
     # ---- figures

@@ -232,3 +232,15 @@ def _noise_scale(records: dict) -> list[dict]:
             }
             rows.append(_with_change(row, rec, clean))
     return rows
+
+
+TABLE_COLUMNS = {
+    "table1": TABLE1_COLUMNS,
+    "table2": TABLE1_COLUMNS,
+    "reductions": REDUCTION_COLUMNS,
+    "table_extra": EXTRA_COLUMNS,
+    "ablation": ABLATION_COLUMNS,
+    "sensitivity": SENSITIVITY_COLUMNS,
+    "noise_scale": NOISE_COLUMNS,
+}
+"""The columns of each table of the reproduction, by its name (also its file stem)."""
