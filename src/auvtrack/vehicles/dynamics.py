@@ -163,6 +163,22 @@ def rigid_body_coriolis_times(vp, u, v, r):
 
 
 @njit(cache=True, inline="always")
+def _first_seven(vp, b, x, y, z, u2, v2, r2):
+    """vp[b] + vp[b + 1] x + vp[b + 2] y + vp[b + 3] z + vp[b + 4] u^2 + vp[b + 5] v^2
+    + vp[b + 6] r^2, summed in that order: the first seven terms of both bases, the damping
+    one with (x, y, z) = (|u|, |v|, |r|), the disturbance one with (u, v, r)."""
+    return (
+        vp[b]
+        + vp[b + 1] * x
+        + vp[b + 2] * y
+        + vp[b + 3] * z
+        + vp[b + 4] * u2
+        + vp[b + 5] * v2
+        + vp[b + 6] * r2
+    )
+
+
+@njit(cache=True, inline="always")
 def hydro_row(vp, o, i, u, v, r, au, av, ar, u2, v2, r2):
     """Row i of D(nu) nu + d(nu) of eq. (1), at the velocity (u, v, r) relative to the water,
     of the vehicle packed at ``vp[o:]``."""
@@ -171,28 +187,14 @@ def hydro_row(vp, o, i, u, v, r, au, av, ar, u2, v2, r2):
         if vp[o + V_DMASK + i * 3 + j] == 0.0:
             continue
         b = o + V_D + (i * 3 + j) * N_DAMPING_BASIS
-        dij = (
-            vp[b]
-            + vp[b + 1] * au
-            + vp[b + 2] * av
-            + vp[b + 3] * ar
-            + vp[b + 4] * u2
-            + vp[b + 5] * v2
-            + vp[b + 6] * r2
-        )
+        dij = _first_seven(vp, b, au, av, ar, u2, v2, r2)  # DAMPING_BASIS
         nuj = u if j == 0 else (v if j == 1 else r)
         dnu += dij * nuj
     if vp[o + V_DON] == 0.0:  # no disturbance (a nominal model, most presets)
         return dnu
     b = o + V_DIST + i * N_DISTURBANCE_BASIS
     di = (
-        vp[b]
-        + vp[b + 1] * u
-        + vp[b + 2] * v
-        + vp[b + 3] * r
-        + vp[b + 4] * u2
-        + vp[b + 5] * v2
-        + vp[b + 6] * r2
+        _first_seven(vp, b, u, v, r, u2, v2, r2)  # DISTURBANCE_BASIS: 1, u, v, r, squares
         + vp[b + 7] * u2 * u
         + vp[b + 8] * v2 * v
         + vp[b + 9] * r2 * r
