@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+from typing import ClassVar
 
 import numpy as np
 
@@ -10,8 +11,19 @@ from .._validation import scalar
 from .base import Reference, ReferenceSample
 
 
+class _ScalarFields:
+    """Checks, after ``__init__``, that every field of the dataclass is a finite number
+    (:class:`~auvtrack.ConfigError` naming ``reference.<field>``), those in ``positive`` > 0."""
+
+    positive: ClassVar[tuple[str, ...]] = ()
+
+    def __post_init__(self):
+        for f in fields(self):  # type: ignore[arg-type]  # every subclass is a dataclass
+            scalar(f"reference.{f.name}", getattr(self, f.name), positive=f.name in self.positive)
+
+
 @dataclass(frozen=True)
-class SineReference(Reference):
+class SineReference(_ScalarFields, Reference):
     """x_d = speed t, y_d = amplitude sin(t / period), psi_d the tangent heading.
 
     With the defaults this is the paper's reference (Section 4):
@@ -32,11 +44,7 @@ class SineReference(Reference):
     amplitude: float = 4.0
     period: float = 7.0
     name = "sine"
-
-    def __post_init__(self):
-        scalar("reference.speed", self.speed, positive=True)
-        scalar("reference.amplitude", self.amplitude)
-        scalar("reference.period", self.period, positive=True)
+    positive = ("speed", "period")
 
     def evaluate(self, t) -> ReferenceSample:
         t = np.asarray(t, dtype=np.float64)
@@ -55,16 +63,13 @@ class SineReference(Reference):
 
 
 @dataclass(frozen=True)
-class CircleReference(Reference):
+class CircleReference(_ScalarFields, Reference):
     """Circle of ``radius`` [m] starting at the origin heading +x, traversed at ``speed`` [m/s]."""
 
     radius: float = 10.0
     speed: float = 1.0
     name = "circle"
-
-    def __post_init__(self):
-        scalar("reference.radius", self.radius, positive=True)
-        scalar("reference.speed", self.speed, positive=True)
+    positive = ("radius", "speed")
 
     def evaluate(self, t) -> ReferenceSample:
         t = np.asarray(t, dtype=np.float64)
@@ -77,16 +82,13 @@ class CircleReference(Reference):
 
 
 @dataclass(frozen=True)
-class LineReference(Reference):
+class LineReference(_ScalarFields, Reference):
     """Straight line from the origin at ``heading`` [rad] with constant ``speed`` [m/s]."""
 
     speed: float = 1.0
     heading: float = 0.0
     name = "line"
-
-    def __post_init__(self):
-        scalar("reference.speed", self.speed, positive=True)
-        scalar("reference.heading", self.heading)
+    positive = ("speed",)
 
     def evaluate(self, t) -> ReferenceSample:
         t = np.asarray(t, dtype=np.float64)
