@@ -188,6 +188,14 @@ def _require(result, names, what) -> tuple[str, ...]:
     return have
 
 
+def _one_signal(result, name: str, what: str):
+    """Figure and axes of a one-panel plot of the signal ``name`` of ``result``, and that
+    signal as floats; the error of :func:`_require` when the run did not record it."""
+    _require(result, (name,), what)
+    fig, ax = subplots(figsize=(8, 4))
+    return fig, ax, np.asarray(getattr(result, name), dtype=float)
+
+
 def weight_norms_figure(result, *, title=None) -> Figure:
     """||W_a|| and ||W_c|| over time (Fig. 8); draws the norms the controller records."""
     r = result
@@ -209,9 +217,7 @@ def cost_figure(result, *, title=None) -> Figure:
     """Critic output J_hat (Fig. 9), log axis since it falls by orders of magnitude."""
     r = result
     title = title or f"Cost function Ĵ ({label_of(r)})"
-    _require(r, ("J_hat",), "cost_figure")
-    fig, ax = subplots(figsize=(8, 4))
-    j = np.asarray(r.J_hat, dtype=float)
+    fig, ax, j = _one_signal(r, "J_hat", "cost_figure")
     positive = np.all(j[np.isfinite(j)] > 0) if np.any(np.isfinite(j)) else False
     _plot(ax, r.t, j, color="tab:red", lw=1.0, label=r"$\hat J$")
     if positive:
@@ -235,9 +241,7 @@ def bellman_error_figure(result, *, title=None) -> Figure:
     """Bellman error e_c (Fig. 10), symlog axis plus a linear zoom on the start."""
     r = result
     title = title or f"Bellman error e_c ({label_of(r)})"
-    _require(r, ("e_c",), "bellman_error_figure")
-    fig, ax = subplots(figsize=(8, 4))
-    e = np.asarray(r.e_c, dtype=float)
+    fig, ax, e = _one_signal(r, "e_c", "bellman_error_figure")
     _plot(ax, r.t, e, color="tab:red", lw=0.9, label=r"$e_c$")
     fin = np.abs(e[np.isfinite(e)])
     lt = max(float(np.percentile(fin, 50)) if fin.size else 1e-3, 1e-6)
