@@ -75,16 +75,12 @@ def applied(pp, i, command, state):
 # --- templates, copied per base kernel (the base's functions and NB bound as globals) ---
 
 
-def base_load(x):  # pragma: no cover - placeholder, rebound per copy
+def _unbound(*args):  # pragma: no cover - placeholder, rebound per copy
+    """Stands for the base kernel's load or rates until ``_forced`` binds them in a copy."""
     raise RuntimeError("template")
 
 
-def base_rates(pp, w, t, s, tau):  # pragma: no cover - placeholder, rebound per copy
-    raise RuntimeError("template")
-
-
-def base_project(pp, s):  # pragma: no cover - placeholder, rebound per copy
-    raise RuntimeError("template")
+base_load = base_rates = _unbound
 
 
 NB = 6
