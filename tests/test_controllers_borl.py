@@ -220,3 +220,22 @@ def test_one_step_against_a_numpy_rederivation_with_analytic_alpha_dot(frame):
     np.testing.assert_allclose(x, np.concatenate([a.ravel() for a in after]), atol=1e-12)
     assert diag["wa_norm"] == pytest.approx(np.sqrt((wa1**2).sum() + (wa2**2).sum()))
     assert diag["wc_norm"] == pytest.approx(np.sqrt((wc1**2).sum() + (wc2**2).sum()))
+
+
+def test_state_is_two_actor_critic_pairs_then_the_identifier():
+    c = BORLController(n_neurons=5, identifier_neurons=4, initial_critic_weight=0.3)
+    lay = c.state_layout()
+    assert lay == {
+        "w_critic_1": slice(0, 15),
+        "w_actor_1": slice(15, 30),
+        "w_critic_2": slice(30, 45),
+        "w_actor_2": slice(45, 60),
+        "w_identifier": slice(60, 72),
+    }
+    x = c.initial_state(ETA, NU)
+    assert x.shape == (72,)
+    np.testing.assert_array_equal(x[0:15], 0.3)
+    np.testing.assert_array_equal(x[30:45], 0.3)
+    np.testing.assert_array_equal(x[15:30], c.initial_actor_weight)
+    np.testing.assert_array_equal(x[45:60], c.initial_actor_weight)
+    np.testing.assert_array_equal(x[60:], 0.0)  # f_hat(0) = 0

@@ -12,6 +12,7 @@ from auvtrack._numerics import (
     rotate,
     rotate_back,
     saturation_excess,
+    tracking_error,
     wrap_angle,
 )
 
@@ -54,3 +55,11 @@ def test_saturation_excess_is_what_eq_2_cuts():
 def test_wrap_angle():
     assert wrap_angle(math.pi + 0.1) == pytest.approx(-math.pi + 0.1)
     assert wrap_angle(-0.2) == pytest.approx(-0.2)
+
+
+def test_tracking_error_is_pose_minus_reference_with_the_yaw_wrapped():
+    eta = np.array([1.5, -2.0, 3.0])
+    ref = np.array([1.0, 0.5, -3.0, 0.2, -0.1, 0.05, 9.0, 9.0, 9.0])  # eta_d'' is not read
+    e = tracking_error(eta, ref, 0.7, 0.3, -0.4)
+    want_yaw = 6.0 - 2.0 * math.pi  # 3 - (-3) = 6 rad is -0.283 rad the short way round
+    np.testing.assert_allclose(e, [0.5, -2.5, want_yaw, 0.5, 0.4, -0.45], rtol=0, atol=1e-15)
