@@ -179,3 +179,12 @@ def test_a_campaign_on_a_dask_cluster_gives_the_local_rows(tmp_path):
     _same_rows(local.rows, dask.rows)
     assert len((tmp_path / "dask" / "samples.jsonl").read_text().splitlines()) == 6
     assert len({r["iae_x"] for r in dask.rows}) == 6  # every plant and controller differs
+
+
+def test_campaign_refuses_a_bad_scheduler_before_writing(tmp_path, capsys):
+    cfg = tmp_path / "c.toml"
+    cfg.write_text('[campaign]\ncontrollers = ["pid"]\nsamples = 2\n')
+    out = tmp_path / "out"
+    assert main(["campaign", str(cfg), "--out", str(out), "--scheduler", "local:0"]) == 2
+    assert "--scheduler" in capsys.readouterr().err
+    assert not (out / "samples.jsonl").exists() and not (out / "campaign.json").exists()

@@ -218,6 +218,18 @@ def _workers_option(help: str = "Worker processes (default: all CPUs).") -> Any:
     return typer.Option(None, "--workers", "-j", min=1, help=help)
 
 
+def _scheduler_option() -> Any:
+    """``--scheduler ADDRESS|local:N``: run the cases on a Dask cluster."""
+    return typer.Option(
+        None,
+        "--scheduler",
+        metavar="ADDRESS|local:N",
+        help="Run the cases on a Dask cluster: the address of a running `dask scheduler` "
+        "(tcp://host:8786), or local:N to start a local cluster of N worker processes. "
+        'Needs pip install "auvtrack[dask]".',
+    )
+
+
 def _resume_option(help: str) -> Any:
     """``--resume``: go on from what a command already wrote into ``--out``."""
     return typer.Option(False, "--resume", help=help)
@@ -460,14 +472,7 @@ def sweep(
     workers: int | None = _workers_option(
         "Threads running the cases, many cases per compiled call (default: all CPUs)."
     ),
-    scheduler: str | None = typer.Option(
-        None,
-        "--scheduler",
-        metavar="ADDRESS|local:N",
-        help="Run the cases on a Dask cluster: the address of a running `dask scheduler` "
-        "(tcp://host:8786), or local:N to start a local cluster of N worker processes. "
-        'Needs pip install "auvtrack[dask]".',
-    ),
+    scheduler: str | None = _scheduler_option(),
     resume: bool = _resume_option(
         "Skip cases already in DIR/cases.jsonl (the same sweep: "
         "config, --set and --seeds unchanged)."
@@ -620,7 +625,11 @@ def campaign(
         "finishes), samples.parquet/.csv, summary, paired table, "
         "figures, report.html.",
     ),
-    workers: int | None = _workers_option(),
+    workers: int | None = _workers_option(
+        "Threads running the cases, many cases per compiled call (processes for a policy "
+        "controller; default: all CPUs)."
+    ),
+    scheduler: str | None = _scheduler_option(),
     resume: bool = _resume_option(
         "Keep the finished runs of the same campaign in DIR and run the rest."
     ),
@@ -643,7 +652,14 @@ def campaign(
     start = time.perf_counter()
     with _CaseProgress("campaign") as bar:
         try:
-            result = run_campaign(spec, folder, workers=workers, resume=resume, progress=bar)
+            result = run_campaign(
+                spec,
+                folder,
+                workers=workers,
+                scheduler=scheduler,
+                resume=resume,
+                progress=bar,
+            )
         except KeyboardInterrupt:
             bar.close()
             stderr.print(

@@ -159,6 +159,8 @@ class Engine:
         self.workers, self.fn = n, fn
         self._executor, self._own = executor, executor is None
         self._client, self._to_close = None, []
+        if scheduler is not None and executor is not None:
+            raise ConfigError("scheduler: give either a scheduler or an executor, not both")
         if scheduler is not None:
             from ..engines import connect
 
@@ -380,6 +382,17 @@ def run_campaign(
         ``scheduler``.
     """
     cases = build_cases(spec)
+    # a bad scheduler or worker count is refused before the folder is touched
+    eng = engine or Engine(workers, executor, scheduler=scheduler)
+    try:
+        return _run_cases(spec, cases, eng, out, resume, progress)
+    finally:
+        if engine is None:
+            eng.close()
+
+
+def _run_cases(spec, cases, eng, out, resume, progress) -> CampaignResult:
+    """run_campaign's body once the engine is up."""
     done: dict[tuple, dict] = {}
     log_path = None
     lock = None
@@ -417,19 +430,14 @@ def run_campaign(
         rows_by_key = dict(done)
         if progress is not None:
             progress(len(rows_by_key), len(cases))
-        eng = engine or Engine(workers, executor, scheduler=scheduler)
-        try:
-            for i, outcome in eng.run([c.payload for c in todo]):
-                case = todo[i]
-                row = make_row(case, outcome, spec)
-                if log_path is not None:
-                    append_line(log_path, row)
-                rows_by_key[(case.sample, case.controller)] = row
-                if progress is not None:
-                    progress(len(rows_by_key), len(cases))
-        finally:
-            if engine is None:
-                eng.close()
+        for i, outcome in eng.run([c.payload for c in todo]):
+            case = todo[i]
+            row = make_row(case, outcome, spec)
+            if log_path is not None:
+                append_line(log_path, row)
+            rows_by_key[(case.sample, case.controller)] = row
+            if progress is not None:
+                progress(len(rows_by_key), len(cases))
     finally:
         if lock is not None:
             lock.__exit__(None, None, None)
