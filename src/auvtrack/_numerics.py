@@ -78,3 +78,36 @@ def saturation_excess(tau, limits, off):
     e1 = min(max(tau[1], -limits[off + 1]), limits[off + 1]) - tau[1]
     e2 = min(max(tau[2], -limits[off + 2]), limits[off + 2]) - tau[2]
     return e0, e1, e2
+
+
+@njit(cache=True, inline="always")
+def exact_inverse(d):
+    """1/d when multiplying by it gives the same number as dividing by d, else 0.
+
+    That is when d is a power of two (then 1/d is one too, and x * (1/d) and x / d are
+    both the exact x 2^-k rounded once); use with :func:`divide`.
+    """
+    inv = 1.0 / d
+    if math.frexp(d)[0] == 0.5 and math.isfinite(inv) and inv != 0.0:
+        return inv
+    return 0.0
+
+
+@njit(cache=True)
+def quotient(x, d):
+    """x / d, compiled out of line on purpose: see :func:`divide`."""
+    return x / d
+
+
+@njit(cache=True, inline="always")
+def divide(x, d, inv_d):
+    """x / d, bit for bit; a multiplication when ``inv_d = exact_inverse(d)`` is not 0.
+
+    A division takes several times a multiplication's throughput and latency; in a
+    per-neuron loop with a power-of-two divisor (a basis width of 2, the paper's) the
+    branch on the loop-invariant ``inv_d`` is always predicted. The division is a call
+    so that the compiler keeps the branch: inline, it would compute both and select.
+    """
+    if inv_d != 0.0:
+        return x * inv_d
+    return quotient(x, d)

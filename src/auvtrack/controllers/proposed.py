@@ -10,6 +10,8 @@ from numba import njit
 
 from .._numerics import (
     body_to_inertial,
+    divide,
+    exact_inverse,
     inertial_velocity,
     nominal_force,
     rotate,
@@ -344,6 +346,7 @@ def proposed_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
 
     # pass 1: phi_j and G W_a, G W_c with G = d phi^T / d s (3 x N), Gaussian RBFs
     w2 = p[P_WIDTH] * p[P_WIDTH]
+    iw2 = exact_inverse(w2)  # the divisions by w2 below are multiplications when exact
     phi = x[X_WC + 2 * n : X_WC + 3 * n]  # workspace, overwritten every sample
     ga0 = ga1 = ga2 = 0.0
     gc0 = gc1 = gc2 = 0.0
@@ -353,9 +356,9 @@ def proposed_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
     for j in range(n):
         c = p[P_CENTRES + j]
         d0, d1, d2 = s0 - c, s1 - c, s2 - c
-        ph = math.exp(-(d0 * d0 + d1 * d1 + d2 * d2) / w2)
+        ph = math.exp(divide(-(d0 * d0 + d1 * d1 + d2 * d2), w2, iw2))
         phi[j] = ph
-        k = -2.0 * ph / w2
+        k = divide(-2.0 * ph, w2, iw2)
         wa = x[wa0 + j]
         wc = x[wc0 + j]
         ga0 += k * d0 * wa
@@ -398,7 +401,7 @@ def proposed_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
     for j in range(n):
         c = p[P_CENTRES + j]
         ph = phi[j]
-        k = -2.0 * ph / w2
+        k = divide(-2.0 * ph, w2, iw2)
         sg = -k * ((s0 - c) * xi0 + (s1 - c) * xi1 + (s2 - c) * xi2) - gamma * ph
         sig2 += sg * sg
         sigwc += sg * x[wc0 + j]
@@ -435,7 +438,7 @@ def proposed_step(p, x, t, dt, eta_m, nu_m, ref, tau_cmd, diag):
     for j in range(n):
         c = p[P_CENTRES + j]
         ph = phi[j]
-        k = -2.0 * ph / w2
+        k = divide(-2.0 * ph, w2, iw2)
         g0, g1, g2 = k * (s0 - c), k * (s1 - c), k * (s2 - c)
         sg = -(g0 * xi0 + g1 * xi1 + g2 * xi2) - gamma * ph
         gs = g0 * s0 + g1 * s1 + g2 * s2  # (d phi_j / d s) s

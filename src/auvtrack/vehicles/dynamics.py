@@ -33,12 +33,14 @@ kernel serves every vehicle: a new vehicle is new data, not new code. Layout:
 ``vp[V_MA:V_MA + 9]``      M_A, row major
 ``vp[V_RB:V_RB + 3]``      m [kg], m x_g [kg m], I_z [kg m^2]
 ``vp[V_D:V_D + 63]``       damping coefficients ``Dc[i, j, b]`` (3 x 3 x 7, C order)
-``vp[V_DMASK:V_DMASK + 9]`` 1.0 where D_ij has a non-zero coefficient (skips empty entries)
+``vp[V_DMASK:V_DMASK + 9]`` per D_ij the bit mask of its non-zero basis coefficients
+                           (bit b for basis entry b; 0 = an empty entry, skipped)
 ``vp[V_DIST:V_DIST + 39]`` disturbance coefficients ``dc[i, b]`` (3 x 13)
 ``vp[V_CF:V_CF + 4]``      cross-flow drag: k = rho T C_d dx / 2 [kg/m^2] (0 = off),
                            first strip station x_0 = -L/2 [m], strip width dx [m],
                            number of strips n (n + 1 stations)
-``vp[V_DON]``              1.0 when d has a non-zero coefficient (else its rows are skipped)
+``vp[V_DON]``              the bit mask of d's non-zero coefficients, bit 13 i + b for
+                           dc[i, b] (0 = no disturbance; its rows are skipped)
 """
 
 from __future__ import annotations
@@ -79,6 +81,15 @@ V_DON = V_CF + 4
 N_VEHICLE_PARAMS = V_DON + 1
 
 
+def term_masks(coefficients) -> np.ndarray:
+    """Per row of ``coefficients`` (m, k), k <= 52: sum of 2^b over its non-zero entries b.
+
+    Exact as a float64 (an integer below 2^53); the kernels skip a term whose bit is clear.
+    """
+    nonzero = np.asarray(coefficients) != 0.0
+    return (nonzero * 2.0 ** np.arange(nonzero.shape[1])).sum(axis=1)
+
+
 def pack(inertia, added_mass, rigid_body, damping, disturbance, crossflow=None) -> np.ndarray:
     """Pack one vehicle into the kernel's parameter vector (layout in the module docstring).
 
@@ -109,9 +120,9 @@ def pack(inertia, added_mass, rigid_body, damping, disturbance, crossflow=None) 
     vp[V_RB : V_RB + 3] = (m, m * x_g, i_z)
     dmp = np.asarray(damping, dtype=np.float64)
     vp[V_D:V_DMASK] = dmp.reshape(-1)
-    vp[V_DMASK:V_DIST] = np.any(dmp.reshape(9, N_DAMPING_BASIS) != 0.0, axis=1)
+    vp[V_DMASK:V_DIST] = term_masks(dmp.reshape(9, N_DAMPING_BASIS))
     vp[V_DIST:V_CF] = np.asarray(disturbance, dtype=np.float64).reshape(-1)
-    vp[V_DON] = 1.0 if np.any(vp[V_DIST:V_CF] != 0.0) else 0.0
+    vp[V_DON] = term_masks(vp[V_DIST:V_CF].reshape(1, -1))[0]
     if crossflow is not None:
         vp[V_CF : V_CF + 4] = crossflow
     return vp
@@ -163,48 +174,71 @@ def rigid_body_coriolis_times(vp, u, v, r):
 
 
 @njit(cache=True, inline="always")
-def _first_seven(vp, b, x, y, z, u2, v2, r2):
+def _first_seven(vp, b, m, x, y, z, u2, v2, r2):
     """vp[b] + vp[b + 1] x + vp[b + 2] y + vp[b + 3] z + vp[b + 4] u^2 + vp[b + 5] v^2
     + vp[b + 6] r^2, summed in that order: the first seven terms of both bases, the damping
-    one with (x, y, z) = (|u|, |v|, |r|), the disturbance one with (u, v, r)."""
-    return (
-        vp[b]
-        + vp[b + 1] * x
-        + vp[b + 2] * y
-        + vp[b + 3] * z
-        + vp[b + 4] * u2
-        + vp[b + 5] * v2
-        + vp[b + 6] * r2
-    )
+    one with (x, y, z) = (|u|, |v|, |r|), the disturbance one with (u, v, r).
+
+    A term whose bit in the mask ``m`` (:func:`term_masks`) is clear has a zero
+    coefficient and is skipped (see :func:`hydro_row`).
+    """
+    acc = vp[b]
+    if m & 2:
+        acc += vp[b + 1] * x
+    if m & 4:
+        acc += vp[b + 2] * y
+    if m & 8:
+        acc += vp[b + 3] * z
+    if m & 16:
+        acc += vp[b + 4] * u2
+    if m & 32:
+        acc += vp[b + 5] * v2
+    if m & 64:
+        acc += vp[b + 6] * r2
+    return acc
 
 
 @njit(cache=True, inline="always")
 def hydro_row(vp, o, i, u, v, r, au, av, ar, u2, v2, r2):
     """Row i of D(nu) nu + d(nu) of eq. (1), at the velocity (u, v, r) relative to the water,
-    of the vehicle packed at ``vp[o:]``."""
+    of the vehicle packed at ``vp[o:]``.
+
+    Each sum starts from the constant coefficient and adds the other terms in basis order,
+    skipping those whose coefficient is zero (their bit in the masks of :func:`pack` is
+    clear): for finite velocities the same number as the full sum, since adding the
+    product 0 x changes nothing, but without its multiply-add on the chain of dependent
+    additions that the RK4 stages wait for. The test is on an integer mask, not on the
+    coefficient, so that the compiler keeps it a branch (always predicted: the masks are
+    constant) instead of evaluating the term and selecting.
+    """
     dnu = 0.0
     for j in range(3):
-        if vp[o + V_DMASK + i * 3 + j] == 0.0:
+        m = int(vp[o + V_DMASK + i * 3 + j])
+        if m == 0:
             continue
         b = o + V_D + (i * 3 + j) * N_DAMPING_BASIS
-        dij = _first_seven(vp, b, au, av, ar, u2, v2, r2)  # DAMPING_BASIS
+        dij = _first_seven(vp, b, m, au, av, ar, u2, v2, r2)  # DAMPING_BASIS
         nuj = u if j == 0 else (v if j == 1 else r)
         dnu += dij * nuj
     if vp[o + V_DON] == 0.0:  # no disturbance (a nominal model, most presets)
         return dnu
+    m = (int(vp[o + V_DON]) >> (N_DISTURBANCE_BASIS * i)) & ((1 << N_DISTURBANCE_BASIS) - 1)
+    if m == 0:
+        return dnu
     b = o + V_DIST + i * N_DISTURBANCE_BASIS
-    di = (
-        _first_seven(vp, b, u, v, r, u2, v2, r2)  # DISTURBANCE_BASIS: 1, u, v, r, squares
-        + vp[b + 7] * u2 * u
-        + vp[b + 8] * v2 * v
-        + vp[b + 9] * r2 * r
-    )
+    di = _first_seven(vp, b, m, u, v, r, u2, v2, r2)  # DISTURBANCE_BASIS: 1, u, v, r, squares
+    if m & 128:
+        di += vp[b + 7] * u2 * u
+    if m & 256:
+        di += vp[b + 8] * v2 * v
+    if m & 512:
+        di += vp[b + 9] * r2 * r
     # the sine terms are rare: skip the transcendental when its coefficient is zero
-    if vp[b + 10] != 0.0:
+    if m & 1024:
         di += vp[b + 10] * math.sin(u)
-    if vp[b + 11] != 0.0:
+    if m & 2048:
         di += vp[b + 11] * math.sin(v)
-    if vp[b + 12] != 0.0:
+    if m & 4096:
         di += vp[b + 12] * math.sin(r)
     return dnu + di
 
@@ -262,7 +296,7 @@ def calm_forces(vp, o, u, v, r, t0, t1, t2):
     return b0, b1, b2
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rates(vp, psi, u, v, r, t0, t1, t2):
     """Eq. (1) in calm water on scalars: returns (x_dot, y_dot, psi_dot, u_dot, v_dot, r_dot).
 
