@@ -7,6 +7,8 @@ import pytest
 
 from auvtrack._numerics import (
     body_to_inertial,
+    divide,
+    exact_inverse,
     inertial_velocity,
     nominal_force,
     rotate,
@@ -63,3 +65,17 @@ def test_tracking_error_is_pose_minus_reference_with_the_yaw_wrapped():
     e = tracking_error(eta, ref, 0.7, 0.3, -0.4)
     want_yaw = 6.0 - 2.0 * math.pi  # 3 - (-3) = 6 rad is -0.283 rad the short way round
     np.testing.assert_allclose(e, [0.5, -2.5, want_yaw, 0.5, 0.4, -0.45], rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize("d", [4.0, 0.25, 2.0**-1000, 3.61, 1.0e-310, 5.0e307])
+def test_divide_is_the_division_bit_for_bit(d):
+    """divide multiplies only by an exact inverse (d a power of two): x / d to the last bit."""
+    inv = exact_inverse(d)
+    assert (inv != 0.0) == (d in (4.0, 0.25, 2.0**-1000))
+    rng = np.random.default_rng(0)
+    xs = np.concatenate([rng.normal(size=200) * 10.0 ** rng.integers(-300, 300, 200), [0.0, -0.0]])
+    xs = np.concatenate([xs, [5e-324, 1.7e308, -3e-310]])
+    for x in map(float, xs):
+        q = divide(x, d, inv)
+        assert q == x / d or (math.isnan(q) and math.isnan(x / d))
+        assert math.copysign(1.0, q) == math.copysign(1.0, x / d)

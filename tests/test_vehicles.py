@@ -1,13 +1,23 @@
 """The general 3-DOF vehicle: the paper's eq. (1) exactly, C from M, energy, bad input."""
 
+import math
+
 import numpy as np
 import pytest
+from numba import njit
 
 import auvtrack
 from auvtrack import ConfigError
 from auvtrack.sim.integrators import rk4_for
 from auvtrack.vehicles import PRESETS, CrossflowDrag, Vehicle, paper_auv, preset
-from auvtrack.vehicles.dynamics import CALM_WATER_KERNEL
+from auvtrack.vehicles.dynamics import (
+    CALM_WATER_KERNEL,
+    N_DAMPING_BASIS,
+    N_DISTURBANCE_BASIS,
+    hydro_row,
+    pack,
+    term_masks,
+)
 
 NU = np.array([0.8, -0.3, 0.2])
 STEP = rk4_for(CALM_WATER_KERNEL)
@@ -235,3 +245,54 @@ def test_vehicle_is_data_a_second_vehicle_runs_in_the_same_loop():
     res = auvtrack.simulate(auvtrack.scenarios.paper(vehicle=heavy, duration=5.0))
     assert res.ok
     assert np.isfinite(res.eta).all()
+
+
+def test_term_masks_mark_the_non_zero_coefficients():
+    c = np.zeros((2, 13))
+    c[0, [0, 4]] = [0.5, 0.01]
+    c[1, [9, 11, 12]] = [-0.1, 1.0, -0.0]  # -0.0 is zero: no bit
+    np.testing.assert_array_equal(term_masks(c), [1 + 16, 512 + 2048])
+
+
+@njit(cache=True)
+def _hydro_rows(vp, nu):
+    u, v, r = nu[0], nu[1], nu[2]
+    out = np.empty(3)
+    for i in range(3):
+        out[i] = hydro_row(vp, 0, i, u, v, r, abs(u), abs(v), abs(r), u * u, v * v, r * r)
+    return out
+
+
+def _dense_hydro_row(dmp, dst, i, u, v, r):
+    """Row i of D(nu) nu + d(nu) over the whole bases, every term added left to right."""
+    au, av, ar, u2, v2, r2 = abs(u), abs(v), abs(r), u * u, v * v, r * r
+    dnu = 0.0
+    for j, nuj in enumerate((u, v, r)):
+        if np.any(dmp[i, j] != 0.0):
+            c = dmp[i, j]
+            dij = c[0] + c[1] * au + c[2] * av + c[3] * ar + c[4] * u2 + c[5] * v2 + c[6] * r2
+            dnu += dij * nuj
+    if not np.any(dst != 0.0):
+        return dnu
+    c = dst[i]
+    di = (
+        c[0] + c[1] * u + c[2] * v + c[3] * r + c[4] * u2 + c[5] * v2 + c[6] * r2
+        + c[7] * u2 * u + c[8] * v2 * v + c[9] * r2 * r
+        + c[10] * math.sin(u) + c[11] * math.sin(v) + c[12] * math.sin(r)
+    )  # fmt: skip
+    return dnu + di
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_skipping_zero_terms_is_the_full_sum_bit_for_bit(seed):
+    """D(nu) nu + d(nu) with the zero coefficients skipped (the masks of pack) equals the
+    sums over the whole bases, every term added in basis order, to the last bit."""
+    rng = np.random.default_rng(seed)
+    dmp = rng.normal(size=(3, 3, N_DAMPING_BASIS)) * (rng.random((3, 3, N_DAMPING_BASIS)) < 0.4)
+    dst = rng.normal(size=(3, N_DISTURBANCE_BASIS)) * (rng.random((3, 13)) < 0.4)
+    dst[0] = 0.0  # a row without disturbance while the others have some
+    vp = pack(np.diag([25.8, 24.6612, 2.76]), np.zeros((3, 3)), (1.0, 0.0, 1.0), dmp, dst)
+    for nu in rng.normal(size=(50, 3)):
+        got = _hydro_rows(vp, nu)
+        for i in range(3):
+            assert got[i] == _dense_hydro_row(dmp, dst, i, *(float(a) for a in nu)), i
