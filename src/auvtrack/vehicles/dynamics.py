@@ -174,31 +174,6 @@ def rigid_body_coriolis_times(vp, u, v, r):
 
 
 @njit(cache=True, inline="always")
-def _first_seven(vp, b, m, x, y, z, u2, v2, r2):
-    """vp[b] + vp[b + 1] x + vp[b + 2] y + vp[b + 3] z + vp[b + 4] u^2 + vp[b + 5] v^2
-    + vp[b + 6] r^2, summed in that order: the first seven terms of both bases, the damping
-    one with (x, y, z) = (|u|, |v|, |r|), the disturbance one with (u, v, r).
-
-    A term whose bit in the mask ``m`` (:func:`term_masks`) is clear has a zero
-    coefficient and is skipped (see :func:`hydro_row`).
-    """
-    acc = vp[b]
-    if m & 2:
-        acc += vp[b + 1] * x
-    if m & 4:
-        acc += vp[b + 2] * y
-    if m & 8:
-        acc += vp[b + 3] * z
-    if m & 16:
-        acc += vp[b + 4] * u2
-    if m & 32:
-        acc += vp[b + 5] * v2
-    if m & 64:
-        acc += vp[b + 6] * r2
-    return acc
-
-
-@njit(cache=True, inline="always")
 def hydro_row(vp, o, i, u, v, r, au, av, ar, u2, v2, r2):
     """Row i of D(nu) nu + d(nu) of eq. (1), at the velocity (u, v, r) relative to the water,
     of the vehicle packed at ``vp[o:]``.
@@ -217,7 +192,19 @@ def hydro_row(vp, o, i, u, v, r, au, av, ar, u2, v2, r2):
         if m == 0:
             continue
         b = o + V_D + (i * 3 + j) * N_DAMPING_BASIS
-        dij = _first_seven(vp, b, m, au, av, ar, u2, v2, r2)  # DAMPING_BASIS
+        dij = vp[b]
+        if m & 2:
+            dij += vp[b + 1] * au
+        if m & 4:
+            dij += vp[b + 2] * av
+        if m & 8:
+            dij += vp[b + 3] * ar
+        if m & 16:
+            dij += vp[b + 4] * u2
+        if m & 32:
+            dij += vp[b + 5] * v2
+        if m & 64:
+            dij += vp[b + 6] * r2
         nuj = u if j == 0 else (v if j == 1 else r)
         dnu += dij * nuj
     if vp[o + V_DON] == 0.0:  # no disturbance (a nominal model, most presets)
@@ -226,7 +213,19 @@ def hydro_row(vp, o, i, u, v, r, au, av, ar, u2, v2, r2):
     if m == 0:
         return dnu
     b = o + V_DIST + i * N_DISTURBANCE_BASIS
-    di = _first_seven(vp, b, m, u, v, r, u2, v2, r2)  # DISTURBANCE_BASIS: 1, u, v, r, squares
+    di = vp[b]
+    if m & 2:
+        di += vp[b + 1] * u
+    if m & 4:
+        di += vp[b + 2] * v
+    if m & 8:
+        di += vp[b + 3] * r
+    if m & 16:
+        di += vp[b + 4] * u2
+    if m & 32:
+        di += vp[b + 5] * v2
+    if m & 64:
+        di += vp[b + 6] * r2
     if m & 128:
         di += vp[b + 7] * u2 * u
     if m & 256:
