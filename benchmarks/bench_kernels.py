@@ -26,7 +26,7 @@ from numba import njit
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from handwritten import _f, simulate_handwritten  # noqa: E402
+from handwritten import rk4, simulate_handwritten  # noqa: E402
 
 import auvtrack  # noqa: E402
 from auvtrack.sim.integrators import advance_for  # noqa: E402
@@ -39,20 +39,7 @@ def hand_plant(n, h, xs, tau):
     x, y, p, u, v, r = xs[0], xs[1], xs[2], xs[3], xs[4], xs[5]
     t0, t1, t2 = tau[0], tau[1], tau[2]
     for _ in range(n):
-        k1 = _f(p, u, v, r, t0, t1, t2)
-        k2 = _f(
-            p + h / 2 * k1[2], u + h / 2 * k1[3], v + h / 2 * k1[4], r + h / 2 * k1[5], t0, t1, t2
-        )
-        k3 = _f(
-            p + h / 2 * k2[2], u + h / 2 * k2[3], v + h / 2 * k2[4], r + h / 2 * k2[5], t0, t1, t2
-        )
-        k4 = _f(p + h * k3[2], u + h * k3[3], v + h * k3[4], r + h * k3[5], t0, t1, t2)
-        x += h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-        y += h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-        p += h / 6 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2])
-        u += h / 6 * (k1[3] + 2 * k2[3] + 2 * k3[3] + k4[3])
-        v += h / 6 * (k1[4] + 2 * k2[4] + 2 * k3[4] + k4[4])
-        r += h / 6 * (k1[5] + 2 * k2[5] + 2 * k3[5] + k4[5])
+        x, y, p, u, v, r = rk4(x, y, p, u, v, r, t0, t1, t2, h)
     xs[0], xs[1], xs[2], xs[3], xs[4], xs[5] = x, y, p, u, v, r
 
 

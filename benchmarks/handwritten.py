@@ -32,10 +32,42 @@ def _f(eta2, u, v, r, t0, t1, t2):
     return c * u - s * v, s * u + c * v, r, du, dv, dr
 
 
+@njit(cache=True, inline="always")
+def reference(t):
+    """The paper's sine path at t: y_d, q = dy_d/dx, psi_d and their derivatives."""
+    yd = 4.0 * math.sin(t / 7.0)
+    q = 4.0 / 7.0 * math.cos(t / 7.0)
+    pd = math.atan(q)
+    ydd = 4.0 / 7.0 * math.cos(t / 7.0)
+    yddd = -4.0 / 49.0 * math.sin(t / 7.0)
+    qd = -4.0 / 49.0 * math.sin(t / 7.0)
+    qdd = -4.0 / 343.0 * math.cos(t / 7.0)
+    pdd = qd / (1.0 + q * q)
+    pddd = (qdd * (1.0 + q * q) - 2.0 * q * qd * qd) / (1.0 + q * q) ** 2
+    return yd, q, pd, ydd, yddd, qd, qdd, pdd, pddd
+
+
+@njit(cache=True, inline="always")
+def rk4(x, y, p, u, v, r, t0, t1, t2, h):
+    """One classical RK4 step of ``h`` of eq. (1) with tau = (t0, t1, t2) held."""
+    k1 = _f(p, u, v, r, t0, t1, t2)
+    k2 = _f(p + h / 2 * k1[2], u + h / 2 * k1[3], v + h / 2 * k1[4], r + h / 2 * k1[5], t0, t1, t2)
+    k3 = _f(p + h / 2 * k2[2], u + h / 2 * k2[3], v + h / 2 * k2[4], r + h / 2 * k2[5], t0, t1, t2)
+    k4 = _f(p + h * k3[2], u + h * k3[3], v + h * k3[4], r + h * k3[5], t0, t1, t2)
+    x += h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+    y += h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+    p += h / 6 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2])
+    u += h / 6 * (k1[3] + 2 * k2[3] + 2 * k3[3] + k4[3])
+    v += h / 6 * (k1[4] + 2 * k2[4] + 2 * k3[4] + k4[4])
+    r += h / 6 * (k1[5] + 2 * k2[5] + 2 * k3[5] + k4[5])
+    return x, y, p, u, v, r
+
+
 @njit(cache=True)
-def run(n_steps, h, out_eta, out_tau):
-    """Simulate ``n_steps`` of ``h`` seconds; writes eta and applied tau per step."""
-    x, y, p = -2.0, 5.0, -math.pi / 8
+def run(n_steps, h, out_eta, out_tau, x0=-2.0, y0=5.0, p0=-math.pi / 8):
+    """Simulate ``n_steps`` of ``h`` seconds from the pose (x0, y0, p0) (the paper's by
+    default); writes eta and applied tau per step."""
+    x, y, p = x0, y0, p0
     u = v = r = 0.0
     lam, ks, gam = 1.2, 6.0, 0.6
     w2 = 4.0
@@ -51,15 +83,7 @@ def run(n_steps, h, out_eta, out_tau):
     a3x = a3y = a3p = 0.0
     for k in range(n_steps + 1):
         t = k * h
-        yd = 4.0 * math.sin(t / 7.0)
-        q = 4.0 / 7.0 * math.cos(t / 7.0)
-        pd = math.atan(q)
-        ydd = 4.0 / 7.0 * math.cos(t / 7.0)
-        yddd = -4.0 / 49.0 * math.sin(t / 7.0)
-        qd = -4.0 / 49.0 * math.sin(t / 7.0)
-        qdd = -4.0 / 343.0 * math.cos(t / 7.0)
-        pdd = qd / (1.0 + q * q)
-        pddd = (qdd * (1.0 + q * q) - 2.0 * q * qd * qd) / (1.0 + q * q) ** 2
+        yd, q, pd, ydd, yddd, qd, qdd, pdd, pddd = reference(t)
         cp, sp = math.cos(p), math.sin(p)
         o0, o1, o2 = cp * u - sp * v, sp * u + cp * v, r
         e0, e1 = x - t, y - yd
@@ -152,21 +176,7 @@ def run(n_steps, h, out_eta, out_tau):
         a1x, a2x, a3x = a1x + h * (a2x + 6 * i0), a2x + h * (a3x + 8 * i0 + dm0), a3x + h * 16 * i0
         a1y, a2y, a3y = a1y + h * (a2y + 6 * i1), a2y + h * (a3y + 8 * i1 + dm1), a3y + h * 16 * i1
         a1p, a2p, a3p = a1p + h * (a2p + 6 * i2), a2p + h * (a3p + 8 * i2 + dm2), a3p + h * 16 * i2
-        # RK4 of the plant with tau held
-        k1 = _f(p, u, v, r, t0, t1, t2)
-        k2 = _f(
-            p + h / 2 * k1[2], u + h / 2 * k1[3], v + h / 2 * k1[4], r + h / 2 * k1[5], t0, t1, t2
-        )
-        k3 = _f(
-            p + h / 2 * k2[2], u + h / 2 * k2[3], v + h / 2 * k2[4], r + h / 2 * k2[5], t0, t1, t2
-        )
-        k4 = _f(p + h * k3[2], u + h * k3[3], v + h * k3[4], r + h * k3[5], t0, t1, t2)
-        x += h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-        y += h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-        p += h / 6 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2])
-        u += h / 6 * (k1[3] + 2 * k2[3] + 2 * k3[3] + k4[3])
-        v += h / 6 * (k1[4] + 2 * k2[4] + 2 * k3[4] + k4[4])
-        r += h / 6 * (k1[5] + 2 * k2[5] + 2 * k3[5] + k4[5])
+        x, y, p, u, v, r = rk4(x, y, p, u, v, r, t0, t1, t2, h)  # the plant, tau held
     return 0
 
 
