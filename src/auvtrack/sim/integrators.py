@@ -144,9 +144,6 @@ def rk4_for(plant_kernel):
             _rk4_template,
             f"rk4_{_label(p_rates)}",
             {"load": p_load, "rates": p_rates, "project": p_project},
-            # inlined into the loops that call it: a call would take and release a
-            # reference (an atomic add, shared between threads) on each array per step
-            inline="always",
         )
         # keep the kernel alive with the copy, so its ids are never reused for another key
         _STEPS[key] = (plant_kernel, step)

@@ -295,7 +295,7 @@ def calm_forces(vp, o, u, v, r, t0, t1, t2):
     return b0, b1, b2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def rates(vp, psi, u, v, r, t0, t1, t2):
     """Eq. (1) in calm water on scalars: returns (x_dot, y_dot, psi_dot, u_dot, v_dot, r_dot).
 
