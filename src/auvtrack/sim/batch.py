@@ -1,7 +1,8 @@
 """simulate_batch(scenarios) -> BatchResult: many cases in one compiled call, on threads.
 
-Each controller kind gets two compiled copies of :func:`_batch_template` (numba caches
-by module and name, as for the loop): a ``parallel=True`` one whose ``prange`` hands the
+Each pair (controller kernel, plant kernel) gets two compiled copies of
+:func:`_batch_template` (numba caches by module and name, as for the loop): a
+``parallel=True`` one whose ``prange`` hands the
 cases to numba's threads, and a serial one for ``threads=1`` (no threading layer, so
 several Python threads, e.g. a Dask worker's, may call it at once; both are ``nogil``).
 Every case runs start to end on one thread through the metric-summing copy of the same
