@@ -7,12 +7,12 @@ STAMP  := $(VENV)/.installed
 OUT    ?= results
 LINTED := src tests benchmarks examples
 
-.PHONY: setup reproduce run test test-fast test-lowest lint bench bench-sweep clean clean-cache
+.PHONY: setup reproduce run test test-fast test-lowest lint docs bench bench-sweep clean clean-cache
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e ".[test,lint]"
+	$(PY) -m pip install --quiet -e ".[test,lint,docs]"
 	touch $(STAMP)
 
 setup: $(STAMP)
@@ -42,6 +42,11 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff check $(LINTED)
 	$(VENV)/bin/ruff format --check $(LINTED)
 	$(VENV)/bin/mypy src
+	$(VENV)/bin/lint-imports
+
+# the documentation site into site/ (MkDocs, strict: a broken link or a missing reference fails)
+docs: $(STAMP)
+	$(VENV)/bin/mkdocs build --strict --site-dir site
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_loop.py
@@ -53,4 +58,4 @@ clean-cache:
 	rm -rf $${XDG_CACHE_HOME:-$$HOME/.cache}/auvtrack
 
 clean:
-	rm -rf $(VENV) $(LOWEST) $(OUT) build src/*.egg-info
+	rm -rf $(VENV) $(LOWEST) $(OUT) build site src/*.egg-info
