@@ -11,7 +11,7 @@ validation:
 exclude_docs: |
   _hooks/
 hooks:
-  - docs/_hooks/unit_brackets.py
+  - docs/_hooks/docstring_markup.py
 
 theme:
   name: material
