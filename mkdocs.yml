@@ -4,6 +4,9 @@
 site_name: auvtrack
 site_description: Simulate, compare and tune trajectory-tracking controllers of marine vehicles.
 docs_dir: docs
+# page.html rather than page/: the site opened from the file system (site/index.html) links
+# to real files, with no web server
+use_directory_urls: false
 strict: true
 validation:
   anchors: warn            # a link to a missing #section fails the strict build too
