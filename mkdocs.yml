@@ -45,6 +45,7 @@ plugins:
             show_root_full_path: true
             show_source: false
             show_submodules: false
+            show_if_no_docstring: true   # every public name, a constant without a docstring too
             members_order: source
             filters: ["!^_"]
             heading_level: 2
