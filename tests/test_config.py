@@ -11,10 +11,11 @@ import pytest
 
 import auvtrack
 from auvtrack import ConfigError
-from auvtrack.conditions import all_pass, check_conditions
+from auvtrack.conditions import all_pass
 from auvtrack.config import (
     Config,
     build_scenario,
+    check_conditions,
     default_config,
     load_config,
     parse_config,

@@ -1,4 +1,4 @@
-"""auvtrack.io.write_run: the files of one run, for the CLI and the library alike."""
+"""auvtrack.write_run (auvtrack.run_folder): the files of one run, for the CLI and the library."""
 
 import csv
 import json
@@ -10,7 +10,8 @@ import scipy.io
 
 import auvtrack
 from auvtrack.config import load_config, parse_config
-from auvtrack.io import FolderInUse, write_run
+from auvtrack.io import FolderInUse
+from auvtrack.run_folder import write_run
 
 RAW = {"simulation": {"duration": 1.0}, "metrics": {"t0": 0.5}}
 

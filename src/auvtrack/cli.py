@@ -18,6 +18,7 @@ from __future__ import annotations
 import inspect
 import math
 import sys
+import tempfile
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -28,6 +29,13 @@ from rich.markup import escape
 from rich.table import Table
 
 from ._validation import ConfigError
+from ._version import __version__
+from ._workers import Interrupted, terminate_on_signals
+from .conditions import UNCHECKABLE, all_pass
+from .io import FolderLock, write_csv
+from .metrics import iae
+from .sim import simulate
+from .sim.simulate import check_run_size
 
 if TYPE_CHECKING:
     from rich.console import JustifyMethod
@@ -42,7 +50,7 @@ def _cli_error_types() -> tuple:
     if hasattr(typer, "TyperException"):
         types.append(typer.TyperException)
     try:
-        import click
+        import click  # deferred: optional, a typer may vendor its own
     except ImportError:
         pass
     else:
@@ -53,7 +61,7 @@ def _cli_error_types() -> tuple:
 def _abort_types() -> tuple:
     types: list[type[BaseException]] = [typer.Abort]
     try:
-        import click
+        import click  # deferred: optional, a typer may vendor its own
     except ImportError:
         pass
     else:
@@ -86,8 +94,6 @@ CONFIG_HELP = (
 
 def _version(value: bool):
     if value:
-        from . import __version__
-
         typer.echo(f"auvtrack {__version__}")
         raise typer.Exit()
 
@@ -102,7 +108,7 @@ def _root(
 
 
 def _load(config: Path | None):
-    from .config import default_config, load_config
+    from .config import default_config, load_config  # deferred: pydantic, not for --help
 
     return default_config() if config is None else load_config(config)
 
@@ -122,8 +128,6 @@ def _prepare_out(text: str, what: str, *, lock: bool = True) -> tuple[Path, obje
     Returns the folder and the held lock (released when the process ends, or by the caller);
     ``lock=False`` for a folder that several processes share on purpose (a tuning study).
     """
-    from .io import FolderLock
-
     out = _out_path(text)
     try:
         if out.exists() and not out.is_dir():
@@ -132,8 +136,6 @@ def _prepare_out(text: str, what: str, *, lock: bool = True) -> tuple[Path, obje
     except OSError as exc:
         raise ConfigError(f"--out: cannot create {out} ({exc.strerror})") from None
     try:  # os.access says yes to root and on special file systems: try for real
-        import tempfile
-
         with tempfile.TemporaryFile(dir=out):
             pass
     except OSError as exc:
@@ -146,7 +148,7 @@ def _prepare_out(text: str, what: str, *, lock: bool = True) -> tuple[Path, obje
 def _start_bar(console: Console, counter, *, eta_label: bool = False) -> Progress:
     """A started, transient rich progress bar on ``console``: description, bar, ``counter``
     (a column: percentage or m/n), elapsed time, ("ETA") remaining time."""
-    from rich.progress import (
+    from rich.progress import (  # deferred: a bar is drawn only on a long run
         BarColumn,
         Progress,
         TextColumn,
@@ -186,7 +188,7 @@ class _DelayedProgress:
                 or not self.console.is_terminal
             ):  # a log or a pipe gets no bar
                 return
-            from rich.progress import TextColumn
+            from rich.progress import TextColumn  # deferred: a bar is drawn only on a long run
 
             self.bar = _start_bar(self.console, TextColumn("{task.percentage:>3.0f}%"))
             self.task = self.bar.add_task(self.label, total=1.0)
@@ -199,8 +201,6 @@ class _DelayedProgress:
 
 
 def _iae_or_none(res, t0):
-    from .metrics import iae
-
     try:
         return iae(res, t0)
     except ConfigError:
@@ -269,9 +269,8 @@ def run(
     writes its results, prints why and exits with status 1. Every file is
     replaced atomically, and --out is locked while the command runs.
     """
-    from .config import build_scenario
-    from .io import write_run
-    from .sim import simulate
+    from .config import build_scenario  # deferred: pydantic, not for --help
+    from .run_folder import write_run  # deferred: config and plots (matplotlib), not for --help
 
     cfg = _load(config)
     scenario = build_scenario(cfg)
@@ -346,7 +345,7 @@ def check(
     rho = ||M^-1||_F of the vehicle's nominal inertia; K_chi > 5/2 I; l_a >= l_c^2.
     Exits 0 when every condition holds, 1 otherwise.
     """
-    from .conditions import UNCHECKABLE, all_pass, check_conditions
+    from .config import check_conditions  # deferred: pydantic, not for --help
 
     cfg = _load(config)
     rows = check_conditions(cfg)
@@ -417,12 +416,11 @@ def reproduce(
     """Run the paper's experiment (Section 4) and write Tables 1 and 2, the figures and a report."""
     if not math.isfinite(duration) or duration <= 0:
         raise ConfigError(f"--duration: must be a positive number of seconds, got {duration}")
-    from .experiments.paper import PAPER_TIME_STEP
-    from .sim.simulate import check_run_size
+    from .experiments.paper import PAPER_TIME_STEP  # deferred: matplotlib, not for --help
 
     check_run_size(duration, PAPER_TIME_STEP, field="--duration")  # before the first of 30 runs
     folder, _lock = _prepare_out(out, "auvtrack reproduce")
-    from .experiments import reproduce as _reproduce
+    from .experiments import reproduce as _reproduce  # deferred: matplotlib, not for --help
 
     kwargs: dict[str, Any] = {"duration": duration, "progress": progress}
     if "seed" in inspect.signature(_reproduce).parameters:
@@ -499,8 +497,8 @@ def sweep(
     SIGINT or SIGTERM the sweep stops its workers, says how many cases
     finished and exits 130 / 143; the same command with --resume finishes it.
     """
-    from .config import read_toml
-    from .sweep import (
+    from .config import read_toml  # deferred: pydantic, not for --help
+    from .sweep import (  # deferred: the engines of many runs, not for --help
         METRIC_COLUMNS,
         SweepAborted,
         SweepInterrupted,
@@ -508,7 +506,7 @@ def sweep(
         parse_seeds,
         run_sweep,
     )
-    from .sweep import repair as repair_log
+    from .sweep import repair as repair_log  # deferred: the engines of many runs
 
     if repair is not None:
         for line in repair_log(_out_path(repair, "--repair")):
@@ -557,8 +555,6 @@ def sweep(
         raise typer.Exit(1) from None
     finally:
         bar.close()
-    from .io import write_csv
-
     summary = result.aggregate(metric)
     write_csv(folder / "summary.csv", summary)
     table = Table(title=f"{metric} over {len(seed_list)} seed(s) per grid point")
@@ -583,7 +579,7 @@ class _CaseProgress:
     """Progress over a known number of cases, with ETA, on stderr."""
 
     def __init__(self, label: str):
-        from rich.progress import MofNCompleteColumn
+        from rich.progress import MofNCompleteColumn  # deferred: a bar only for a long run
 
         self.bar = _start_bar(stderr, MofNCompleteColumn(), eta_label=True)
         self.task = self.bar.add_task(label, total=None)
@@ -637,9 +633,9 @@ def campaign(
     duration: float | None = _duration_option("Override simulation.duration (a quick look)."),
 ):
     """Compare controllers over sampled plants and environments, paired, with confidence."""
-    from .campaign import parse_campaign, run_campaign
-    from .campaign.report import write_outputs
-    from .config import read_toml
+    from .campaign import parse_campaign, run_campaign  # deferred: pydantic, not for --help
+    from .campaign.report import write_outputs  # deferred: matplotlib, not for --help
+    from .config import read_toml  # deferred: pydantic, not for --help
 
     spec = parse_campaign(read_toml(config), samples=samples, duration=duration)
     folder, _lock = _prepare_out(out, "auvtrack campaign")
@@ -750,9 +746,9 @@ def tune(
     ),
 ):
     """Tune a controller's gains with Optuna (TPE) on fixed training samples."""
-    from .campaign.tune import tune as _tune
-    from .campaign.tune import tune_all
-    from .config import read_toml
+    from .campaign.tune import tune as _tune  # deferred: optuna and pydantic, not for --help
+    from .campaign.tune import tune_all  # deferred: optuna and pydantic, not for --help
+    from .config import read_toml  # deferred: pydantic, not for --help
 
     data = read_toml(config)
     if all_ == (controller is not None):
@@ -798,8 +794,6 @@ def tune(
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``auvtrack`` script; returns (and exits with) the status."""
-    from ._workers import Interrupted, terminate_on_signals
-
     try:
         with terminate_on_signals():  # SIGTERM unwinds like Ctrl-C: temporary files removed
             rv = app(args=argv, prog_name="auvtrack", standalone_mode=False)

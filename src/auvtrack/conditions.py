@@ -13,15 +13,20 @@ The remaining parts of Theorem 2 (l_a > l_c^2 + phi_bar/16 W*^T W*, the bound on
 l_c) and eq. (14) (lambda > gamma_fdot) involve the unknown ideal weights W* or
 the unknown bound on f_dot and cannot be checked from the gains;
 :data:`UNCHECKABLE` lists them.
+
+The conditions are read from a controller and an inertia, not from a config (this module is
+below :mod:`auvtrack.config`, docs/design.md §1): :func:`auvtrack.config.check_conditions`
+checks the proposed controller of a config.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ._validation import ConfigError
+from .observers import ExtendedStateObserver
+from .observers.eso import error_matrix
 
-__all__ = ["check_conditions", "all_pass", "UNCHECKABLE"]
+__all__ = ["gain_conditions", "all_pass", "UNCHECKABLE"]
 
 UNCHECKABLE = (
     "eq. (14) λ > γ_ḟ: needs the unknown bound on the derivative of f",
@@ -45,13 +50,17 @@ def _row(key, condition, source, lhs, relation, rhs, passed, note=""):
     }
 
 
-def check_conditions(config=None) -> list[dict]:
-    """Evaluate the checkable conditions for the proposed controller of ``config``.
+def gain_conditions(controller, mass) -> list[dict]:
+    """Evaluate the checkable conditions for a proposed controller on a vehicle of inertia ``mass``.
 
     Parameters
     ----------
-    config : auvtrack.config.Config or dict, optional
-        Default: the paper scenario. ``controller.kind`` must be "proposed".
+    controller : auvtrack.controllers.ProposedController
+        Read for its gains: ``eso_beta1``, ``eso_beta2``, ``eso_beta3`` (eq. 10),
+        ``filter_gain`` (Λ), ``feedback_gain`` (K_s), ``aux_gain`` (K_χ),
+        ``actor_rate`` (l_a) and ``critic_rate`` (l_c).
+    mass : array_like, shape (3,)
+        Diagonal of the vehicle's inertia M [kg, kg, kg m²], the ρ of Theorem 2.
 
     Returns
     -------
@@ -59,19 +68,12 @@ def check_conditions(config=None) -> list[dict]:
         One per condition, with keys ``id``, ``condition`` (text), ``source``
         (equation), ``lhs`` and ``rhs`` (lists of floats, one per channel or a
         single value), ``relation`` (">", "≥", "<"), ``passed`` (bool) and ``note``.
-    """
-    from .config import Config, parse_config
-    from .config.controller import _make_controller
-    from .observers import ExtendedStateObserver
-    from .observers.eso import error_matrix
 
-    cfg = config if isinstance(config, Config) else parse_config(config)
-    if cfg.controller.kind != "proposed":
-        raise ConfigError(
-            f"controller.kind: the conditions are those of the proposed "
-            f"controller, got {cfg.controller.kind!r}"
-        )
-    ctrl = _make_controller("proposed", dict(cfg.controller.options))
+    See Also
+    --------
+    auvtrack.config.check_conditions : the same for the proposed controller of a config.
+    """
+    ctrl = controller
     rows = []
 
     # Theorem 1: ESO
@@ -94,7 +96,7 @@ def check_conditions(config=None) -> list[dict]:
     # Theorem 2
     lam = ctrl.filter_gain
     rows.append(_row("lambda", "Λ > I", "Theorem 2", lam, ">", np.ones(3), bool(np.all(lam > 1.0))))
-    mass = np.asarray(cfg.vehicle.mass, dtype=float)
+    mass = np.asarray(mass, dtype=float)
     rho2 = float(np.sum(1.0 / mass**2))  # ||R M^-1||_F^2 = ||M^-1||_F^2
     lam_f2 = float(np.sum(lam**2))  # ||Lambda||_F^2, Lambda diagonal
     bound = (7.0 + 2.0 * rho2 + lam_f2) / 2.0
@@ -130,5 +132,5 @@ def check_conditions(config=None) -> list[dict]:
 
 
 def all_pass(rows: list[dict]) -> bool:
-    """True when every condition of :func:`check_conditions` holds."""
+    """True when every condition of :func:`gain_conditions` holds."""
     return all(r["passed"] for r in rows)

@@ -42,6 +42,7 @@ vehicle's mass and limits and *every* controller option, so
 
 from __future__ import annotations
 
+from .conditions import check_conditions
 from .controller import (
     ControllerConfig,
     controller_model,
@@ -96,6 +97,7 @@ __all__ = [
     "load_config",
     "parse_config",
     "build_scenario",
+    "check_conditions",
     "build_vehicle",
     "default_config",
     "resolved_toml",

@@ -7,6 +7,7 @@ import math
 
 from pydantic import BaseModel
 
+from .._version import __version__
 from .controller import _controller_class
 from .fields import _plain
 from .loading import parse_config
@@ -53,8 +54,6 @@ def _section_lines(
 
 def resolved_toml(config: Config) -> str:
     """The fully resolved config as TOML, every key written, so a run can be repeated."""
-    from .. import __version__
-
     cfg = parse_config(config) if not isinstance(config, Config) else config
     out = [f"# auvtrack {__version__}: resolved configuration (every key, every default)", ""]
     for title in ("simulation", "vehicle", "current", "initial", "reference"):

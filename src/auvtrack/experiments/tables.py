@@ -5,9 +5,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-import numpy as np
-
 from ..io import write_csv, write_text
+from ..io.blocks import fmt  # re-exported: experiments.tables.fmt is where it was first
 from ..plots import LABELS
 from .runs import (
     CHANNELS,
@@ -18,24 +17,6 @@ from .runs import (
     RUNS,
     _num,
 )
-
-
-def fmt(v, digits: int = 4) -> str:
-    """A number with ``digits`` significant digits; "—" for missing."""
-    if v is None or v == "":
-        return "—"
-    if isinstance(v, str):
-        return v
-    if isinstance(v, (bool, np.bool_)):
-        return str(v)
-    v = float(v)
-    if not math.isfinite(v):
-        return "—"
-    if v == 0:
-        return "0"
-    if abs(v) >= 1e5 or abs(v) < 1e-3:
-        return f"{v:.{digits - 1}e}"
-    return f"{v:.{digits}g}" if abs(v) < 10**digits else f"{v:.0f}"
 
 
 def md_table(rows: list[dict], columns: list[tuple[str, str]]) -> str:

@@ -1,10 +1,15 @@
-"""Files: atomic writes, the output-folder lock, strict JSON and CSV, a run's files, a
+"""Files: atomic writes, the output-folder lock, strict JSON and CSV, report blocks, a
 sweep's append-only log.
 
 Everything auvtrack writes goes through here, so a reader never sees half a
 file (:func:`atomic_write`), two processes never write into one folder at once
 (:class:`FolderLock`), JSON is strict (NaN becomes null) and CSV leaves
 missing numbers empty, the same in every file.
+
+This package is the lowest layer above the numerics (docs/design.md §1): it knows files,
+not configs, figures or metrics. The folder of one run (config, figures, series, metrics)
+is written by :func:`auvtrack.run_folder.write_run` in the runs layer, also
+:func:`auvtrack.write_run`.
 """
 
 from .atomic import (
@@ -16,11 +21,10 @@ from .atomic import (
     write_bytes,
     write_text,
 )
-from .blocks import render_html, render_markdown
+from .blocks import fmt, render_html, render_markdown
 from .caselog import CaseLog, LogRepair, is_final
 from .lock import LOCK_NAME, FolderInUse, FolderLock
 from .reading import NotReadable, read_regular
-from .run import run_summary, write_run
 from .tables import csv_columns, csv_text, json_clean, write_csv, write_json
 
 __all__ = [
@@ -42,10 +46,9 @@ __all__ = [
     "CaseLog",
     "LogRepair",
     "is_final",
-    "write_run",
-    "run_summary",
     "read_regular",
     "NotReadable",
     "render_markdown",
     "render_html",
+    "fmt",
 ]

@@ -8,13 +8,36 @@ A report is built as a list of blocks, so its Markdown and HTML files say the sa
 * ``("ul", [text, ...])``: a list;
 * ``("table", header, rows)``: a table, ``header`` a list of str, ``rows`` lists of cells;
 * ``("img", path, caption)``: a PNG figure, embedded in the HTML page.
+
+:func:`fmt` writes the numbers of their cells, the same in every report.
 """
 
 from __future__ import annotations
 
 import base64
 import html
+import math
 from pathlib import Path
+
+import numpy as np
+
+
+def fmt(v, digits: int = 4) -> str:
+    """A number with ``digits`` significant digits; "—" for missing."""
+    if v is None or v == "":
+        return "—"
+    if isinstance(v, str):
+        return v
+    if isinstance(v, (bool, np.bool_)):
+        return str(v)
+    v = float(v)
+    if not math.isfinite(v):
+        return "—"
+    if v == 0:
+        return "0"
+    if abs(v) >= 1e5 or abs(v) < 1e-3:
+        return f"{v:.{digits - 1}e}"
+    return f"{v:.{digits}g}" if abs(v) < 10**digits else f"{v:.0f}"
 
 
 def render_markdown(blocks) -> str:
@@ -98,4 +121,4 @@ def render_html(blocks, title: str) -> str:
     return "\n".join(out)
 
 
-__all__ = ["render_markdown", "render_html", "CSS"]
+__all__ = ["fmt", "render_markdown", "render_html", "CSS"]

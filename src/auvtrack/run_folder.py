@@ -1,13 +1,19 @@
-"""``write_run``: every file of one run, the same for ``auvtrack run`` and the library."""
+"""``write_run``: every file of one run folder, the same for ``auvtrack run`` and the library.
+
+A run folder holds a run's resolved config, figures, time series and metrics, so this module
+sits in the runs layer, above :mod:`auvtrack.config` and :mod:`auvtrack.plots` (docs/design.md
+§1): :mod:`auvtrack.io` below it only writes files and knows neither.
+"""
 
 from __future__ import annotations
 
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from .atomic import write_text
-from .lock import FolderLock
-from .tables import write_csv, write_json
+from . import plots
+from .config import parse_config, resolved_toml
+from .io import FolderLock, write_csv, write_json, write_text
+from .metrics import summary
 
 __all__ = ["write_run", "run_summary"]
 
@@ -15,8 +21,6 @@ __all__ = ["write_run", "run_summary"]
 def run_summary(result, *, t0: float = 10.0, name: str | None = None) -> dict:
     """One flat row of a run: scenario, controller, status and every metric
     (:func:`auvtrack.metrics.summary` from ``t0``), and the stop message."""
-    from ..metrics import summary
-
     label = name if name is not None else str(result.settings.get("name", ""))
     return {
         "scenario": label,
@@ -63,8 +67,6 @@ def write_run(
     """
     cfg = None
     if config is not None:
-        from ..config import parse_config
-
         cfg = parse_config(config)
     if t0 is None:
         # a parsed config has metrics.t0 resolved (never None)
@@ -77,8 +79,6 @@ def write_run(
         summ = run_summary(result, t0=t0, name=name)
         written = [write_json(out / "metrics.json", summ), write_csv(out / "metrics.csv", [summ])]
         if cfg is not None:
-            from ..config import resolved_toml
-
             written.append(write_text(out / "config.toml", resolved_toml(cfg)))
         # zlib releases the GIL: compress the time series while the figures are drawn
         with ThreadPoolExecutor(max_workers=2) as pool:
@@ -88,8 +88,6 @@ def write_run(
             ]
             try:
                 if figures:
-                    from .. import plots
-
                     written += list(plots.run_figures(result, out))
             finally:
                 # wait for both saves; the first error (a full disk) is raised after them

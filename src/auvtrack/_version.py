@@ -1,0 +1,4 @@
+"""The package version, in a module of its own so that any module can name it without
+importing the root package (which imports nearly everything)."""
+
+__version__ = "0.1.0"
