@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Annotated, Any, Union, cast
 
-from pydantic import Field, model_validator
+from pydantic import Field, TypeAdapter, model_validator
 
-from .._validation import ConfigError, steps
-from .fields import _plain, _Section
+from .._validation import ConfigError
+from ..controllers import CONTROLLERS, controller_class, make_controller
+from .fields import _Section
 
 
 class ControllerConfig(_Section):
@@ -32,8 +33,6 @@ class ControllerConfig(_Section):
 
 
 def _controller_class(kind: str):
-    from ..controllers import controller_class
-
     if not isinstance(kind, str):
         raise ConfigError(f"controller.kind: expected a name, got {kind!r}")
     return controller_class(kind)
@@ -53,12 +52,6 @@ def controller_model(kind: str):
 def controller_schema() -> dict:
     """JSON schema of ``[controller]``: a union of the registered controllers' models,
     discriminated by ``kind``."""
-    from typing import Annotated, Any, Union, cast
-
-    from pydantic import TypeAdapter
-
-    from ..controllers import CONTROLLERS
-
     models = tuple(controller_model(k) for k in sorted(CONTROLLERS))
     union = models[0] if len(models) == 1 else Union[models]  # noqa: UP007 - built at run time
     # a type built at run time from the registry: nothing for a static checker to check
@@ -67,8 +60,6 @@ def controller_schema() -> dict:
 
 
 def _make_controller(kind: str, options: dict):
-    from ..controllers import make_controller
-
     try:
         return make_controller(kind, **options)
     except ConfigError as exc:
@@ -78,52 +69,3 @@ def _make_controller(kind: str, options: dict):
         raise ConfigError(msg) from None
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"controller ({kind}): {exc}") from None
-
-
-def _resolve_controller(
-    kind: str,
-    given: dict,
-    time_step: float,
-    tau_max: list,
-    mass: list,
-    preset: str = "paper",
-    vehicle=None,
-) -> dict:
-    """Every option of controller ``kind``, checked; plant-describing ones default to the plant.
-
-    ``preset`` is ``[vehicle] preset``, the default of a model-based controller's ``nominal``;
-    ``vehicle`` (the built plant) is what a ``nominal = "plant"`` controller is told, so the
-    resolved options show the nominal inertia it uses.
-    """
-    from pydantic import ValidationError
-
-    from .errors import _pydantic_message
-
-    options = _controller_class(kind).options
-    for key in given:
-        if key not in options:
-            raise ConfigError(f"controller.{options.unknown_message(key, kind)}")
-    # options that describe the plant default to the plant's values
-    plant = {"time_step": time_step, "tau_max": list(tau_max), "mass": list(mass), "preset": preset}
-    opts = dict(given)
-    for opt in options:
-        if opt.plant is not None:
-            opts.setdefault(opt.name, plant[opt.plant])
-    try:
-        checked = controller_model(kind).model_validate({"kind": kind, **opts})
-    except ValidationError as exc:
-        first = exc.errors()[0]
-        err = {**first, "loc": ("controller", *first["loc"])}
-        raise ConfigError(_pydantic_message(err)) from None
-    ctrl = _make_controller(kind, checked.model_dump(exclude={"kind"}))
-    if vehicle is not None and getattr(ctrl, "nominal", None) == "plant":
-        ctrl.bind_plant(vehicle)
-    resolved = {k: _plain(v) for k, v in ctrl.settings().items() if v is not None}
-    if "sample_time" in resolved:
-        steps(
-            "controller.sample_time",
-            resolved["sample_time"],
-            time_step,
-            step_name="simulation.time_step",
-        )
-    return resolved

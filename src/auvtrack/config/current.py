@@ -19,6 +19,7 @@ from typing import Annotated
 
 from pydantic import Field
 
+from ..environment import OceanCurrent
 from .fields import _rad, _Section
 from .limits import MAX_SPEED, HeadingDeg
 
@@ -46,8 +47,6 @@ class CurrentConfig(_Section):
 
 def build_current(cc: CurrentConfig):
     """The :class:`~auvtrack.environment.OceanCurrent` of ``[current]``, or None in calm water."""
-    from ..environment import OceanCurrent
-
     cur = OceanCurrent(
         speed=cc.speed,
         direction=_rad(cc.direction_deg),

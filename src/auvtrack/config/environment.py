@@ -20,6 +20,8 @@ import numpy as np
 from pydantic import Field
 
 from .._validation import ConfigError
+from ..actuators import ActuatorDynamics
+from ..environment import DisturbanceSeries, Environment, Waves
 from .fields import PosFloat, Vec3NonNeg, _length, _rad, _Section
 
 
@@ -109,9 +111,6 @@ def resolve_files(data: dict, base: Path) -> dict:
 
 def build_environment(waves: WavesConfig, dist: DisturbanceSeriesConfig, act: ActuatorsConfig):
     """The :class:`~auvtrack.environment.Environment` of the three tables, or None when idle."""
-    from ..actuators import ActuatorDynamics
-    from ..environment import DisturbanceSeries, Environment, Waves
-
     w = None
     if waves.enabled:
         w = Waves(

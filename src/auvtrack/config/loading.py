@@ -8,12 +8,16 @@ from pathlib import Path
 import numpy as np
 from pydantic import ValidationError
 
-from .._validation import ConfigError
-from .controller import _make_controller, _resolve_controller
+from .._validation import ConfigError, steps
+from ..io import NotReadable, read_regular
+from ..scenarios import Scenario
+from ..sensors import SensorNoise
+from ..sim.simulate import check_run_size
+from .controller import _controller_class, _make_controller, controller_model
 from .current import CurrentConfig, build_current
 from .environment import build_environment, resolve_files
 from .errors import _pydantic_message, _reject_nonfinite
-from .fields import _rad
+from .fields import _plain, _rad
 from .limits import MAX_FILE_BYTES
 from .reference import SineConfig, build_reference, resolve_paths, resolve_reference
 from .sections import Config, InitialConfig
@@ -39,8 +43,6 @@ def parse_config(data: dict | None = None) -> Config:
         cfg = Config.model_validate(data)
     except ValidationError as exc:
         raise ConfigError(_pydantic_message(exc.errors()[0])) from None
-
-    from ..sim.simulate import check_run_size
 
     check_vehicle(cfg.vehicle)
     build_current(cfg.current)
@@ -147,8 +149,6 @@ def read_toml(path) -> dict:
     Raises :class:`ConfigError` (one line) when the file is missing, not a
     regular file, not UTF-8 or not TOML.
     """
-    from ..io import NotReadable, read_regular
-
     path = Path(path)
     try:
         raw = read_regular(path, max_bytes=MAX_FILE_BYTES)
@@ -182,9 +182,6 @@ def default_config() -> Config:
 
 def build_scenario(config: Config | dict | None = None):
     """The :class:`~auvtrack.Scenario` described by ``config`` (a Config or a raw dict)."""
-    from ..scenarios import Scenario
-    from ..sensors import SensorNoise
-
     cfg = parse_config(config) if not isinstance(config, Config) else config
     sim, ini, sn = cfg.simulation, cfg.initial, cfg.sensor_noise
     noise = (
@@ -215,3 +212,48 @@ def build_scenario(config: Config | dict | None = None):
         divergence_bound=sim.divergence_bound,
         name=sim.name,
     )
+
+
+def _resolve_controller(
+    kind: str,
+    given: dict,
+    time_step: float,
+    tau_max: list,
+    mass: list,
+    preset: str = "paper",
+    vehicle=None,
+) -> dict:
+    """Every option of controller ``kind``, checked; plant-describing ones default to the plant.
+
+    ``preset`` is ``[vehicle] preset``, the default of a model-based controller's ``nominal``;
+    ``vehicle`` (the built plant) is what a ``nominal = "plant"`` controller is told, so the
+    resolved options show the nominal inertia it uses.
+    """
+    options = _controller_class(kind).options
+    for key in given:
+        if key not in options:
+            raise ConfigError(f"controller.{options.unknown_message(key, kind)}")
+    # options that describe the plant default to the plant's values
+    plant = {"time_step": time_step, "tau_max": list(tau_max), "mass": list(mass), "preset": preset}
+    opts = dict(given)
+    for opt in options:
+        if opt.plant is not None:
+            opts.setdefault(opt.name, plant[opt.plant])
+    try:
+        checked = controller_model(kind).model_validate({"kind": kind, **opts})
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        err = {**first, "loc": ("controller", *first["loc"])}
+        raise ConfigError(_pydantic_message(err)) from None
+    ctrl = _make_controller(kind, checked.model_dump(exclude={"kind"}))
+    if vehicle is not None and getattr(ctrl, "nominal", None) == "plant":
+        ctrl.bind_plant(vehicle)
+    resolved = {k: _plain(v) for k, v in ctrl.settings().items() if v is not None}
+    if "sample_time" in resolved:
+        steps(
+            "controller.sample_time",
+            resolved["sample_time"],
+            time_step,
+            step_name="simulation.time_step",
+        )
+    return resolved

@@ -17,6 +17,7 @@ from typing import Annotated, Literal
 
 from pydantic import BeforeValidator, Field
 
+from ..references import make_reference
 from .fields import Vec2, _rad, _Section
 from .limits import Amplitude, Count, HeadingDeg, Length, Period, Radius, Speed
 
@@ -142,8 +143,6 @@ ReferenceConfig = Annotated[
 
 def build_reference(rc):
     """The reference of ``[reference]`` (``*_deg`` keys converted to radians)."""
-    from ..references import make_reference
-
     params = {}
     for key, value in rc.model_dump(exclude={"kind"}).items():
         if key.endswith("_deg"):

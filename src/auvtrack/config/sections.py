@@ -6,6 +6,7 @@ from typing import Annotated
 
 from pydantic import Field, field_validator, model_validator
 
+from ..sensors import HOLD_NAMES
 from .controller import ControllerConfig
 from .current import CurrentConfig
 from .environment import (
@@ -64,8 +65,6 @@ class SensorNoiseConfig(_Section):
     @field_validator("hold", mode="before")
     @classmethod
     def _hold(cls, v):
-        from ..sensors import HOLD_NAMES
-
         if isinstance(v, str):
             if v not in HOLD_NAMES:
                 raise ValueError(f"expected a period [s] or one of {list(HOLD_NAMES)}, got {v!r}")

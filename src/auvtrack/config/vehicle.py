@@ -35,7 +35,7 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from .._validation import ConfigError
-from ..vehicles import DAMPING_TERMS, DISTURBANCE_TERMS, PRESETS
+from ..vehicles import DAMPING_TERMS, DISTURBANCE_TERMS, PRESETS, CrossflowDrag, Vehicle, preset
 from .fields import NonNegFloat, PosFloat, Vec3, Vec3NonNeg, Vec3Pos, _length, _Section
 from .limits import Count
 
@@ -54,8 +54,6 @@ VEHICLE_PRESETS = PRESETS
 
 
 def _preset_vehicles() -> dict:
-    from ..vehicles import preset
-
     return {name: (lambda name=name: preset(name)) for name in PRESETS}
 
 
@@ -209,8 +207,6 @@ def _numbers(value, n: int | None = None) -> bool:
 
 def _build(vc: VehicleConfig):
     """The Vehicle of a filled-in ``[vehicle]`` (ConfigError naming the key when unphysical)."""
-    from ..vehicles import CrossflowDrag, Vehicle, preset
-
     base = preset(vc.preset)
     damping = np.stack(
         [np.asarray(getattr(vc.damping, k), dtype=float) for k in DAMPING_TERMS], axis=-1
@@ -256,8 +252,6 @@ def _build(vc: VehicleConfig):
 
 def build_vehicle(vc: VehicleConfig):
     """The plant of ``[vehicle]``: the preset, with every coefficient the config overrides."""
-    from ..vehicles import preset
-
     veh = _build(vc)
     base = preset(vc.preset)
     if (
