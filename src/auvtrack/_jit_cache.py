@@ -28,6 +28,12 @@ from typing import Any
 
 import numba
 
+_numba_caching: Any
+try:  # numba's private caching module: another numba may lack it
+    from numba.core import caching as _numba_caching
+except ImportError:  # pragma: no cover - another numba
+    _numba_caching = None
+
 
 def source_digest(root: Path) -> str:
     """sha256 (12 hex digits) over every .py file under ``root`` that uses numba."""
@@ -150,14 +156,14 @@ def install_validation() -> bool:
     # numba's private caching classes, subclassed and patched at run time: Any to the checker
     base_file: Any
     cache_cls: Any
+    if _numba_caching is None:  # pragma: no cover - another numba
+        return False
     try:
-        from numba.core import caching
-
-        base_file = caching.IndexDataCacheFile
-        cache_cls = caching.Cache
+        base_file = _numba_caching.IndexDataCacheFile
+        cache_cls = _numba_caching.Cache
         orig_init, orig_load = cache_cls.__init__, cache_cls.load_overload
         orig_save = cache_cls.save_overload
-    except (ImportError, AttributeError):  # pragma: no cover - another numba
+    except AttributeError:  # pragma: no cover - another numba
         return False
     if not all(hasattr(base_file, a) for a in ("_load_index", "_load_data", "_dump", "_data_path")):
         return False  # pragma: no cover - another numba

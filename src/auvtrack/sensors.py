@@ -183,7 +183,7 @@ def _gauss_markov(w: np.ndarray, t: np.ndarray, tau: float) -> np.ndarray:
     dt = np.diff(t)
     out[0] = w[0]
     if dt.size and np.allclose(dt, dt[0], rtol=1e-9, atol=0.0):
-        from scipy.signal import lfilter
+        from scipy.signal import lfilter  # deferred: scipy.signal only for coloured noise
 
         a = math.exp(-dt[0] / tau)
         out[1:] = lfilter([math.sqrt(1.0 - a * a)], [1.0, -a], w[1:], axis=0, zi=a * w[0][None, :])[

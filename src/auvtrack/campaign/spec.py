@@ -29,11 +29,14 @@ thresholds, is a failure (see :func:`failure_of`).
 from __future__ import annotations
 
 import copy
+import difflib
 import json
 import math
 from dataclasses import dataclass, field
 
 from .._validation import ConfigError
+from ..config import parse_config
+from ..controllers import CONTROLLERS, PYTHON_CONTROLLERS
 from .uncertainty import Distribution, parse_uncertainty
 
 __all__ = ["CampaignSpec", "FailureRule", "parse_campaign", "failure_of", "CAMPAIGN_KEYS"]
@@ -164,9 +167,6 @@ def parse_campaign(
     samples, duration : optional
         Overrides of ``campaign.samples`` and ``simulation.duration`` (the CLI flags).
     """
-    from ..config import parse_config
-    from ..controllers import CONTROLLERS, PYTHON_CONTROLLERS
-
     if not isinstance(data, dict):
         raise ConfigError("config: expected a table")
     data = copy.deepcopy(data)
@@ -176,8 +176,6 @@ def parse_campaign(
         raise ConfigError("campaign: expected a table")
     for key in camp:
         if key not in CAMPAIGN_KEYS:
-            import difflib
-
             hint = difflib.get_close_matches(key, CAMPAIGN_KEYS, n=1)
             raise ConfigError(
                 f"campaign.{key}: unknown key"

@@ -49,7 +49,7 @@ def bootstrap_ci(
 ) -> tuple[float, float]:
     """Bootstrap confidence interval of the mean of ``values`` (BCa; percentile when BCa is
     undefined). NaN for fewer than two values; the point itself when all values agree."""
-    from scipy.stats import bootstrap
+    from scipy.stats import bootstrap  # deferred: scipy.stats is slow to import
 
     x = np.asarray(values, dtype=np.float64)
     x = x[np.isfinite(x)]
@@ -140,7 +140,7 @@ def paired_rows(
     """Each controller against ``reference`` on the same samples: difference (controller
     minus reference) with its CI, relative change of the means, win rate (share of samples
     where the controller is lower) and the Wilcoxon signed-rank p-value."""
-    from scipy.stats import wilcoxon
+    from scipy.stats import wilcoxon  # deferred: scipy.stats is slow to import
 
     out = []
     for j, label in enumerate(labels):

@@ -27,13 +27,16 @@ baselines as their nominal inertia (config.py resolves ``nominal_inertia`` from
 
 from __future__ import annotations
 
+import copy
 import dataclasses
+import difflib
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .._validation import ConfigError
+from ..config import Config
 
 __all__ = [
     "Quantity",
@@ -146,8 +149,6 @@ QUANTITIES: dict[str, Quantity] = {
 
 def available_quantities() -> dict[str, Quantity]:
     """The quantities whose config section exists in this version of the config schema."""
-    from ..config import Config
-
     return {n: q for n, q in QUANTITIES.items() if q.section in Config.model_fields}
 
 
@@ -165,11 +166,11 @@ class Distribution:
         if self.kind == "uniform":
             return float(p["low"] + (p["high"] - p["low"]) * u)
         if self.kind == "normal":
-            from scipy.special import ndtri
+            from scipy.special import ndtri  # deferred: only for a normal draw
 
             return float(p["mean"] + p["std"] * ndtri(u)) if p["std"] > 0 else float(p["mean"])
         if self.kind == "truncnormal":
-            from scipy.stats import truncnorm
+            from scipy.stats import truncnorm  # deferred: scipy.stats is slow to import
 
             a = (p["low"] - p["mean"]) / p["std"]
             b = (p["high"] - p["mean"]) / p["std"]
@@ -189,7 +190,7 @@ class Distribution:
         if self.kind == "normal":
             return p["mean"]
         if self.kind == "truncnormal":
-            from scipy.stats import truncnorm
+            from scipy.stats import truncnorm  # deferred: scipy.stats is slow to import
 
             a, b = (p["low"] - p["mean"]) / p["std"], (p["high"] - p["mean"]) / p["std"]
             return float(truncnorm.mean(a, b, loc=p["mean"], scale=p["std"]))
@@ -291,7 +292,6 @@ def parse_uncertainty(table) -> dict[str, Distribution]:
         return {}
     if not isinstance(table, dict):
         raise ConfigError(f"uncertainty: expected a table, got {table!r}")
-    import difflib
 
     avail = available_quantities()
     out = {}
@@ -344,8 +344,6 @@ def apply_draw(base: dict, resolved, values: dict) -> tuple[dict, dict]:
     plant : dict
         Plant part -> factor (``{"mass": 1.1, "damping": 0.9}``) for :func:`perturb_vehicle`.
     """
-    import copy
-
     cfg = copy.deepcopy(base)
     plant: dict = {}
     for name, value in values.items():

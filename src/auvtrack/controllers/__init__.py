@@ -14,7 +14,7 @@ from .lorl import LORLController
 from .pid import PIDController
 from .proposed import ProposedController
 from .rbf import GaussianBasis
-from .registry import GROUP, PluginError, Registry
+from .registry import GROUP, PluginError, Registry, load_spec
 
 BUILTIN: dict[str, str] = {
     "proposed": "auvtrack.controllers.proposed:ProposedController",
@@ -67,8 +67,6 @@ def __getattr__(name: str):
     # a built-in registered by its line in BUILTIN alone is importable by its class name
     for spec in [*BUILTIN.values(), *PYTHON_BUILTIN.values()]:
         if spec.rpartition(":")[2] == name:
-            from .registry import load_spec
-
             return load_spec(spec)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 

@@ -29,7 +29,18 @@ import numpy as np
 from numba import njit
 
 from .._numerics import rotate, rotate_back
-from ..vehicles.dynamics import N_VEHICLE_PARAMS, V_DIAG, V_M, V_MINV, calm_forces
+from .._validation import ConfigError
+from ..vehicles import preset
+from ..vehicles.dynamics import (
+    N_DISTURBANCE_BASIS,
+    N_VEHICLE_PARAMS,
+    V_DIAG,
+    V_M,
+    V_MINV,
+    calm_forces,
+    pack,
+)
+from ..vehicles.presets import PRESETS
 from .options import (
     NOMINAL_INERTIA,
     SAMPLE_TIME,
@@ -233,8 +244,6 @@ def command_from_delta_m(p, voff, c, s, diag, tau_cmd):
 
 
 def _nominal_models() -> tuple:
-    from ..vehicles.presets import PRESETS
-
     return PRESETS + ("plant",)
 
 
@@ -290,8 +299,6 @@ class NominalModel:
     def nominal_vehicle(self):
         """The nominal model as a packed vehicle vector (``vehicles.dynamics.pack``)."""
         if self._nominal is None:
-            from .._validation import ConfigError
-
             raise ConfigError(
                 f"controller.nominal: {self.nominal!r} needs the plant's vehicle: "
                 f"run the controller in a Scenario or call bind_plant(vehicle)"
@@ -305,10 +312,6 @@ def resolve_nominal(ctrl) -> None:
     Raises :class:`~auvtrack.ConfigError` naming ``nominal_inertia`` when the given
     diagonal with the model's off-diagonal entries is not positive definite.
     """
-    from .._validation import ConfigError
-    from ..vehicles import preset
-    from ..vehicles.dynamics import N_DISTURBANCE_BASIS, pack
-
     if "_given_inertia" not in vars(ctrl):  # the option as given, before resolution
         ctrl._given_inertia = ctrl.nominal_inertia
     if ctrl.nominal == "plant":

@@ -197,7 +197,7 @@ def riccati_gains(position_weight, velocity_weight, control_weight):
     b = np.vstack([zero, eye])
     q = np.diag(np.concatenate([position_weight, velocity_weight]))
     r = np.diag(control_weight)
-    import scipy.linalg  # here, not at import: it costs every process ~0.15 s that never needs it
+    import scipy.linalg  # deferred: ~0.15 s at import for every process that never solves a CARE
 
     pm = scipy.linalg.solve_continuous_are(a, b, q, r)
     pm = 0.5 * (pm + pm.T)

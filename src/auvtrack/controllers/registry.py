@@ -24,6 +24,7 @@ import importlib.metadata
 from collections.abc import MutableMapping
 
 from .._validation import ConfigError
+from .base import Controller
 
 GROUP = "auvtrack.controllers"
 
@@ -110,8 +111,6 @@ class Registry(MutableMapping):
         return cls
 
     def _check(self, name: str, obj, where: str):
-        from .base import Controller
-
         if not (isinstance(obj, type) and issubclass(obj, Controller)):
             raise PluginError(
                 f"controller plugin {name!r} ({where}) is not a subclass of "

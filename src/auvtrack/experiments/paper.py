@@ -31,10 +31,12 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
+from .._validation import scalar, steps
 from ..io import FolderLock
 from ..plots import LABELS, comprehensive_error_figure, paper_figures, save
 from . import reading
 from .findings import findings
+from .report import write_report
 from .runs import (
     ABLATION_ROWS,
     CHANNELS,
@@ -60,6 +62,7 @@ from .tables import (
     md_table,
     write_table,
 )
+from .tuned import tuned_table
 
 PAPER_TIME_STEP = 0.001  # [s], docs/design.md §3
 
@@ -68,7 +71,13 @@ PAPER_TIME_STEP = 0.001  # [s], docs/design.md §3
 def _progress(enabled: bool, total: int):
     if not enabled:
         return None
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+    from rich.progress import (  # deferred: only when a progress bar is asked for
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+    )
 
     return Progress(
         TextColumn("[bold]reproduce[/] {task.description}"),
@@ -120,8 +129,6 @@ def reproduce(
         dicts), ``runs`` (run records by name), ``findings`` (statements), ``reading``
         (:func:`.reading.analyse`), ``files`` (paths written) and ``elapsed_s``.
     """
-    from .._validation import scalar, steps
-
     duration = scalar("duration", duration, positive=True)
     steps("duration", duration, PAPER_TIME_STEP, step_name="the paper's time step")
     start = time.perf_counter()
@@ -151,8 +158,6 @@ def _reproduce(
     tuned_trials: int | None,
     workers: int | None,
 ):
-    from .report import write_report
-
     t0 = IAE_T0 if duration > IAE_T0 + 1.0 else 0.0
     records, results, kept = {}, {}, {}
     bar = _progress(progress, len(runs))
@@ -235,8 +240,6 @@ def _reproduce(
     figs += rd["figures"]
     results.clear()
     if tuned_trials:
-        from .tuned import tuned_table
-
         tables["tuned"], md["tuned"] = tuned_table(
             out, duration=duration, seed=seed, trials=tuned_trials, workers=workers
         )

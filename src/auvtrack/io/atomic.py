@@ -17,6 +17,8 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO
 
+import numpy as np
+
 __all__ = [
     "atomic_write",
     "write_text",
@@ -123,8 +125,6 @@ def write_bytes(path, data: bytes) -> Path:
 def save_npz(path, **arrays) -> Path:
     """``numpy.savez_compressed`` into ``path``, atomically; like numpy, ``.npz`` is appended
     to a name without it. Returns the path written."""
-    import numpy as np
-
     path = Path(path)
     if path.suffix != ".npz":
         path = path.with_name(path.name + ".npz")
@@ -136,7 +136,7 @@ def save_npz(path, **arrays) -> Path:
 def save_mat(path, data: dict) -> Path:
     """``scipy.io.savemat`` (v5, compressed) into ``path``, atomically; like scipy, ``.mat``
     is appended to a name without an extension. Returns the path written."""
-    from scipy.io import savemat
+    from scipy.io import savemat  # deferred: scipy.io only when a .mat file is written
 
     path = Path(path)
     if not path.suffix:

@@ -10,6 +10,8 @@ import math
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
+import numpy as np
+
 from .atomic import write_text
 
 __all__ = ["json_clean", "write_json", "csv_text", "write_csv", "csv_columns"]
@@ -23,8 +25,6 @@ def json_clean(obj):
     JSON has no NaN, and ``json.dumps`` would otherwise write the invalid
     token ``NaN`` that most readers refuse.
     """
-    import numpy as np
-
     if isinstance(obj, dict):
         return {str(k): json_clean(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
@@ -53,10 +53,6 @@ def _cell(value):
         return ""
     if isinstance(value, (list, dict)):
         return json.dumps(json_clean(value))
-    try:
-        import numpy as np
-    except ImportError:  # pragma: no cover
-        return value
     if isinstance(value, np.floating):
         return "" if not math.isfinite(float(value)) else float(value)
     return value

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..io import save_figure
 from .environment import actuators_figure, environment_figure
 from .style import (
     CHANNELS,
@@ -296,8 +297,6 @@ def observer_figure(result, *, title=None) -> Figure:
 # --------------------------------------------------------------------------- saving
 def save(fig: Figure, path, dpi: int = DPI) -> Path:
     """Save ``fig`` as PNG at ``dpi`` (atomically: the old file or the new, never half)."""
-    from ..io import save_figure
-
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     return save_figure(fig, path, dpi=dpi)

@@ -7,6 +7,8 @@ from collections.abc import Mapping
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..controllers import CONTROLLERS
+
 
 def subplots(*args, figsize=None, **kwargs):
     """(figure, axes) like ``pyplot.subplots``, without pyplot's global state or backend."""
@@ -23,20 +25,14 @@ class _Labels(Mapping):
     """controller kind -> display label, read from each controller class's ``label``."""
 
     def __getitem__(self, kind):
-        from ..controllers import CONTROLLERS
-
         if kind not in CONTROLLERS:
             raise KeyError(kind)
         return CONTROLLERS[kind].label or kind
 
     def __iter__(self):
-        from ..controllers import CONTROLLERS
-
         return iter(CONTROLLERS)
 
     def __len__(self):
-        from ..controllers import CONTROLLERS
-
         return len(CONTROLLERS)
 
 
@@ -45,8 +41,6 @@ class _Colors(Mapping):
     ("desired") is black."""
 
     def _table(self) -> dict:
-        from ..controllers import CONTROLLERS
-
         out = {
             (cls.label or kind): cls.color
             for kind, cls in CONTROLLERS.loaded().items()

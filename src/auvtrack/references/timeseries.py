@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._validation import ConfigError
+from ..io import NotReadable, read_regular
 from .base import Reference, ReferenceSample
 
 MAX_TRACK_BYTES = 256 * 2**20
@@ -45,8 +46,6 @@ def read_track(path) -> tuple[np.ndarray, np.ndarray]:
         is not a finite number, fewer than 5 rows, or a time column that does not
         increase strictly.
     """
-    from ..io import NotReadable, read_regular
-
     try:  # a regular file only: a FIFO would block the read forever
         text = read_regular(path, max_bytes=MAX_TRACK_BYTES).decode("utf-8-sig")
     except FileNotFoundError:
@@ -125,8 +124,7 @@ def _fit(path: str, lam: float | None):
     t, eta = read_track(path)
     eta[:, 2] = np.unwrap(eta[:, 2])
     t_rel = t - t[0]
-    # imported here: scipy.interpolate costs every process ~0.4 s at import, and most never
-    # read a track
+    # deferred: scipy.interpolate costs every process ~0.4 s at import, and most never read a track
     from scipy.interpolate import make_smoothing_spline
 
     splines = [make_smoothing_spline(t_rel, eta[:, i], lam=lam) for i in range(3)]

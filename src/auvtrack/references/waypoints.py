@@ -118,7 +118,7 @@ class WaypointReference(Reference):
         scalar("reference.speed", self.speed, positive=True)
         object.__setattr__(self, "waypoints", tuple(tuple(map(float, p)) for p in arr))
         knots = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(arr, axis=0).T))])
-        # imported here: scipy.interpolate costs every process ~0.4 s at import
+        # deferred: scipy.interpolate costs every process ~0.4 s at import
         from scipy.interpolate import CubicSpline
 
         spline = CubicSpline(knots, arr, bc_type="natural", axis=0)
