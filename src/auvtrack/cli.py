@@ -28,13 +28,13 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from . import sim as _sim  # _sim.simulate looked up per run: a caller may replace it
 from ._validation import ConfigError
 from ._version import __version__
 from ._workers import Interrupted, terminate_on_signals
 from .conditions import UNCHECKABLE, all_pass
 from .io import FolderLock, write_csv
 from .metrics import iae
-from .sim import simulate
 from .sim.simulate import check_run_size
 
 if TYPE_CHECKING:
@@ -283,7 +283,7 @@ def run(
 
     bar = _DelayedProgress(f"simulating {escape(sim.name)}")
     try:
-        res = simulate(
+        res = _sim.simulate(
             scenario, progress=bar, chunk_seconds=max(sim.duration / 100.0, sim.time_step)
         )
     finally:
