@@ -1,4 +1,4 @@
-"""The paper read closer (experiments/reading.py): eq. (41)'s sign along a saturated run, the
+"""The paper read closer (experiments/reading/): eq. (41)'s sign along a saturated run, the
 (B.11) ratio against numpy, the fits, and the report section regenerated from a short run."""
 
 import json
@@ -10,6 +10,7 @@ import pytest
 import auvtrack
 from auvtrack.experiments import reading
 from auvtrack.experiments import runs as exp_runs
+from auvtrack.experiments.sections import table_block
 from auvtrack.experiments.tables import fmt
 from auvtrack.scenarios import paper
 from auvtrack.sim import simulate
@@ -131,7 +132,7 @@ def test_inertia_fit_is_exact_for_a_power_law():
 
 def test_exponential_fit_recovers_the_time_constant():
     t = np.linspace(10, 90, 801)
-    a, b, tau = reading._exp_fit(t, 2.0 + 3.0 * np.exp(-(t - 10) / 7.0))
+    a, b, tau = reading.exp_fit(t, 2.0 + 3.0 * np.exp(-(t - 10) / 7.0))
     assert (a, b, tau) == pytest.approx((2.0, 3.0, 7.0), rel=1e-6)
 
 
@@ -142,6 +143,12 @@ def test_closest_reading():
     ]
     best = reading.closest_reading(rows)
     assert best["reading"] == "b" and best["score"] == 2.0
+
+
+def test_table_block_formats_every_cell_and_marks_a_missing_one():
+    rows = [{"a": 1.23456, "b": "text"}, {"a": 0.0}]
+    block = table_block(rows, [("a", "A"), ("b", "B")])
+    assert block == ("table", ["A", "B"], [["1.235", "text"], ["0", "—"]])
 
 
 # --------------------------------------------------------------------------- the report

@@ -16,7 +16,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..campaign.tune import tune_all
+from ..plots import LABELS
 from .runs import CHANNELS, IAE_T0, PAPER_TABLE1
+from .sections import table_block
 from .tables import fmt, write_table
 
 __all__ = ["tuned_table", "TUNED_COLUMNS", "tuned_blocks"]
@@ -45,9 +48,6 @@ def tuned_table(
     Table 1 values) and the Markdown table; writes ``table_tuned.csv``/``.md`` and
     the studies under ``out/tuned/``.
     """
-    from ..campaign.tune import tune_all
-    from ..plots import LABELS
-
     t0 = IAE_T0 if duration > IAE_T0 + 1.0 else 0.0
     data = {
         "simulation": {"duration": duration, "seed": seed},
@@ -106,8 +106,6 @@ def tuned_table(
 
 def tuned_blocks(rows: list[dict], trials_note: str = "") -> list[tuple]:
     """Report blocks of the tuned-equally table (for ``experiments.report``)."""
-    from .report import _table_block
-
     return [
         ("h2", "Table 1 with each controller tuned equally"),
         (
@@ -120,5 +118,5 @@ def tuned_blocks(rows: list[dict], trials_note: str = "") -> list[tuple]:
             "same run: how well each controller can do on Table 1, not a held-out "
             "result (auvtrack tune --all with [uncertainty] gives that)." + trials_note,
         ),
-        _table_block(rows, TUNED_COLUMNS),
+        table_block(rows, TUNED_COLUMNS),
     ]
