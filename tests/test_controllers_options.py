@@ -4,14 +4,25 @@ from __future__ import annotations
 
 import inspect
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 from auvtrack import ConfigError
 from auvtrack.config import controller_model, controller_schema, parse_config
-from auvtrack.controllers import BUILTIN, CONTROLLERS, ProposedController
-from auvtrack.controllers.options import Entry, Layout, Option, Options
+from auvtrack.controllers import BUILTIN, CONTROLLERS, ProposedController, builtin_controllers
+from auvtrack.controllers.options import (
+    BEGIN_MARK,
+    END_MARK,
+    Entry,
+    Layout,
+    Option,
+    Options,
+    options_reference,
+    update_reference,
+)
 
 # --- Option.check --------------------------------------------------------------------
 
@@ -306,3 +317,26 @@ def test_markdown_table_lists_every_option():
     assert len(lines) == 2 + len(ProposedController.options)
     row = next(line for line in lines if line.startswith("| `feedback_gain`"))
     assert "| 6 | 1/s | K_s | eq. (22) | (0, 10000] | [0.6, 60] |" in row
+
+
+def test_update_reference_rewrites_between_the_marks_from_the_builtins(tmp_path):
+    doc = tmp_path / "controllers.md"
+    doc.write_text(f"# head\n\n{BEGIN_MARK}\nstale\n{END_MARK}\ntail\n", encoding="utf-8")
+    assert update_reference(doc) is True  # no controllers given: the built-in ones
+    text = doc.read_text(encoding="utf-8")
+    assert "stale" not in text and text.startswith("# head\n\n") and text.endswith("tail\n")
+    generated = text.partition(BEGIN_MARK)[2].partition(END_MARK)[0].strip()
+    assert generated == options_reference(builtin_controllers()).strip()
+    assert update_reference(doc) is False  # up to date: the file is left alone
+
+
+def test_pydantic_is_imported_by_the_first_model_not_by_import_auvtrack():
+    code = (
+        "import sys, auvtrack\n"
+        "from auvtrack.controllers import ProposedController\n"
+        "print('pydantic' in sys.modules)\n"
+        "ProposedController.options.model('proposed')\n"
+        "print('pydantic' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "True"]

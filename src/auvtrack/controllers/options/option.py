@@ -1,0 +1,264 @@
+"""One controller option: its declaration, its validity check and the number the kernel sees.
+
+An :class:`Option` holds name, default, kind (number, integer, flag, choice, 3-vector,
+text), unit, the paper's symbol and equation, a one-line description, validity bounds,
+search bounds for a tuner and, for choices, the number the kernel sees. The rest of what
+is derived from it lives beside it: the collection and the constructor's checks in
+:mod:`.collection`, the parameter vector in :mod:`.packing`, the pydantic model in
+:mod:`.schema`, the documentation's tables in :mod:`.docs`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+__all__ = ["KINDS", "Option", "is_number", "number_text"]
+
+KINDS = ("float", "int", "bool", "choice", "vector", "str")
+
+
+def is_number(v) -> bool:
+    """A real number, not a flag (True is an int to Python, not a number to a config)."""
+    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(
+        v, (bool, np.bool_)
+    )
+
+
+def number_text(v: float) -> str:
+    """A bound or default as a person reads it: 10000 not 10000.0, 1e6, six digits."""
+    if isinstance(v, float) and v.is_integer() and abs(v) < 1e6:
+        return str(int(v))
+    if isinstance(v, float):
+        return f"{v:.6g}".replace("e+0", "e").replace("e+", "e").replace("e-0", "e-")
+    return str(v)
+
+
+@dataclass(frozen=True)
+class Option:
+    """One controller option.
+
+    Parameters
+    ----------
+    name : str
+        Keyword of the constructor and key in ``[controller]``.
+    default
+        Value when not given. A number for ``"vector"`` options is broadcast to 3.
+    kind : {"float", "int", "bool", "choice", "vector", "str"}
+        Inferred from ``default`` and ``choices`` when not given (a tuple default is
+        a vector).
+    unit, symbol, equation, doc : str
+        SI unit ("" when dimensionless), the paper's symbol, where it is defined
+        ("eq. (22)", "Section 4", a reference) and a one-line description.
+    gt, ge, lt, le : float, optional
+        Validity bounds (each element of a vector). Every number option has a finite
+        lower and upper bound.
+    search : (low, high), optional
+        Closed interval a tuner searches, inside the validity bounds.
+    choices : dict or tuple of str
+        Allowed strings. A dict maps each to the number packed for the kernel; a
+        tuple is a choice the kernel never sees.
+    size : int
+        Length of a vector option (3).
+    nullable : bool
+        ``None`` is allowed (and then resolved by the controller, e.g. from a rule).
+    plant : {"time_step", "tau_max", "mass", "preset"}, optional
+        In a config, the default comes from the plant: ``simulation.time_step``,
+        ``vehicle.tau_max``, ``vehicle.mass`` or ``vehicle.preset``.
+    """
+
+    name: str
+    default: Any
+    kind: str = ""
+    unit: str = ""
+    symbol: str = ""
+    equation: str = ""
+    doc: str = ""
+    gt: float | None = None
+    ge: float | None = None
+    lt: float | None = None
+    le: float | None = None
+    search: tuple[float, float] | None = None
+    choices: dict[str, float] | tuple[str, ...] | None = None
+    size: int = 3
+    nullable: bool = False
+    plant: str | None = None
+
+    def __post_init__(self):
+        kind = self.kind or self._infer_kind()
+        object.__setattr__(self, "kind", kind)
+        if kind not in KINDS:
+            raise ValueError(f"option {self.name}: kind must be one of {KINDS}, got {kind!r}")
+        if kind in ("float", "int", "vector"):
+            if (self.gt is None) == (self.ge is None) or (self.lt is None) == (self.le is None):
+                raise ValueError(
+                    f"option {self.name}: give one lower (gt or ge) and one upper (lt or le) bound"
+                )
+            if self.search is not None:
+                lo, hi = self.search
+                if not (
+                    lo <= hi and self._bound_error(lo) is None and self._bound_error(hi) is None
+                ):
+                    raise ValueError(
+                        f"option {self.name}: search {self.search} is not inside "
+                        f"{self.bounds_text()}"
+                    )
+        if kind == "choice" and not self.choices:
+            raise ValueError(f"option {self.name}: a choice needs choices")
+        if self.plant not in (None, "time_step", "tau_max", "mass", "preset"):
+            raise ValueError(f"option {self.name}: unknown plant value {self.plant!r}")
+        if not (self.nullable and self.default is None):
+            self.check(self.default)  # the declaration's own default must be valid
+
+    def _infer_kind(self) -> str:
+        if self.choices is not None:
+            return "choice"
+        d = self.default
+        if isinstance(d, bool):
+            return "bool"
+        if isinstance(d, str):
+            return "str"  # free text (a path, an import name), never packed
+        if isinstance(d, (tuple, list, np.ndarray)):
+            return "vector"
+        if isinstance(d, int):
+            return "int"
+        return "float"
+
+    # --- bounds ---------------------------------------------------------------
+    @property
+    def low(self) -> float | None:
+        """Lower validity bound (``gt`` or ``ge``)."""
+        return self.gt if self.gt is not None else self.ge
+
+    @property
+    def high(self) -> float | None:
+        """Upper validity bound (``lt`` or ``le``)."""
+        return self.lt if self.lt is not None else self.le
+
+    def bounds_text(self) -> str:
+        """The validity interval, e.g. ``(0, 10000]``; "" for flags and choices."""
+        low, high = self.low, self.high
+        if low is None or high is None:  # __post_init__: a numeric option has both
+            return ""
+        return (
+            ("(" if self.gt is not None else "[") + f"{number_text(low)}, "
+            f"{number_text(high)}" + (")" if self.lt is not None else "]")
+        )
+
+    def _bound_error(self, v: float) -> str | None:
+        if self.gt is not None and not v > self.gt:
+            return "positive" if self.gt == 0 else f"greater than {number_text(self.gt)}"
+        if self.ge is not None and not v >= self.ge:
+            return "non-negative" if self.ge == 0 else f"at least {number_text(self.ge)}"
+        if self.lt is not None and not v < self.lt:
+            return f"less than {number_text(self.lt)}"
+        if self.le is not None and not v <= self.le:
+            return f"at most {number_text(self.le)}"
+        return None
+
+    # --- checking -------------------------------------------------------------
+    def check(self, value):
+        """``value`` checked and normalised, or ``ValueError`` with the reason (no name).
+
+        Returns a float, an int, a bool, a str, or a float64 array of ``size`` for a
+        vector; ``None`` for a nullable option given ``None``.
+        """
+        if value is None and self.nullable:
+            return None
+        kind = self.kind
+        if kind == "bool":
+            if not isinstance(value, (bool, np.bool_)):
+                raise ValueError(f"expected true or false, got {value!r}")
+            return bool(value)
+        if kind == "str":
+            if not isinstance(value, str) or not value:
+                raise ValueError(f"expected a non-empty string, got {value!r}")
+            return value
+        if kind == "choice":
+            choices = self.choices or ()  # never empty for a choice (__post_init__)
+            if not isinstance(value, str) or value not in choices:
+                raise ValueError(f"expected one of {sorted(choices)}, got {value!r}")
+            return value
+        if kind == "int":
+            if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+                raise ValueError(f"expected an integer, got {value!r}")
+            whole = int(value)
+            bad = self._bound_error(whole)
+            if bad:
+                raise ValueError(f"must be {bad}, got {whole}")
+            return whole
+        if kind == "float":
+            if not is_number(value):
+                raise ValueError(f"expected a number, got {value!r}")
+            out = float(value)
+            if not math.isfinite(out):
+                raise ValueError(f"must be finite, got {out}")
+            bad = self._bound_error(out)
+            if bad:
+                raise ValueError(f"must be {bad}, got {out}")
+            return out
+        return self._check_vector(value)
+
+    def _check_vector(self, value) -> np.ndarray:
+        if is_number(value):
+            arr = np.full(self.size, float(value))
+        elif isinstance(value, np.ndarray) and value.dtype.kind in "iuf":
+            arr = np.array(value, dtype=np.float64)
+        elif isinstance(value, (list, tuple)) and all(is_number(v) for v in value):
+            arr = np.array([float(v) for v in value], dtype=np.float64)
+        else:
+            raise ValueError(f"expected numbers, got {value!r}")
+        if arr.shape != (self.size,):
+            got = arr.size if arr.ndim == 1 else f"shape {arr.shape}"
+            raise ValueError(f"expected {self.size} values, got {got}")
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"values must be finite, got {arr.tolist()}")
+        for v in arr:
+            bad = self._bound_error(float(v))
+            if bad:
+                raise ValueError(f"values must be {bad}, got {arr.tolist()}")
+        return arr
+
+    def code(self, value) -> float | np.ndarray:
+        """``value`` (checked) as the kernel sees it: choices by their code, flags 1/0."""
+        if self.kind == "str":
+            raise ValueError(f"option {self.name}: a string option is not packed for a kernel")
+        if self.kind == "choice":
+            if not isinstance(self.choices, dict):
+                raise ValueError(f"option {self.name}: its choices have no codes to pack")
+            return float(self.choices[value])
+        if self.kind == "bool":
+            return 1.0 if value else 0.0
+        if self.kind == "vector":
+            return np.asarray(value, dtype=np.float64)
+        return float(value)
+
+    # --- descriptions ---------------------------------------------------------
+    def type_text(self) -> str:
+        """``float``, ``int``, ``bool``, ``float[3]`` or the choices, for tables."""
+        if self.kind == "vector":
+            return f"float[{self.size}]"
+        if self.kind == "choice":
+            return " \\| ".join(f'"{c}"' for c in self.choices or ())  # never None here
+        return self.kind + (" or none" if self.nullable else "")
+
+    def default_text(self) -> str:
+        d = self.default
+        if d is None:
+            return "none"
+        if isinstance(d, bool):
+            return "true" if d else "false"
+        if isinstance(d, str):
+            return f'"{d}"'
+        if isinstance(d, (tuple, list, np.ndarray)):
+            return "[" + ", ".join(number_text(float(v)) for v in d) + "]"
+        return number_text(float(d)) if isinstance(d, float) else str(d)
+
+    def comment(self) -> str:
+        """One line for a TOML comment: symbol, source, description and unit."""
+        where = ", ".join(x for x in (self.symbol, self.equation) if x)
+        unit = f" [{self.unit}]" if self.unit else ""
+        return f"{where + ': ' if where else ''}{self.doc}{unit}"
