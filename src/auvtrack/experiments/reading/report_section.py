@@ -35,7 +35,8 @@ def _figure(reading, figures, stem) -> list[tuple]:
 
 
 def blocks(reading: dict, *, figures=None) -> list[tuple]:
-    """The report section "The paper, read closer" (blocks of :mod:`.report`)."""
+    """The report section "The paper, read closer", as blocks of
+    :mod:`auvtrack.experiments.report`."""
     if not reading:
         return []
     B = [
