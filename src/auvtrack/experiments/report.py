@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__
+from .._version import __version__
 from ..controllers import CONTROLLERS
 from ..io import write_text
 from ..io.blocks import render_html, render_markdown
