@@ -92,16 +92,6 @@ def test_desired_body_velocity_is_tangent_speed(short_run):
     assert nud[0, 0] == pytest.approx(np.hypot(1.0, 4.0 / 7.0))
 
 
-def test_thin_keeps_extremes():
-    t = np.linspace(0.0, 10.0, 100_001)
-    y = np.sin(t)
-    y[54_321] = 7.0
-    tt, yy = plots.style._thin(t, y, max_points=1000)
-    assert len(tt) <= 1100
-    assert yy.max() == 7.0 and yy.min() == pytest.approx(-1.0, abs=1e-6)
-    assert np.all(np.diff(tt) >= 0)
-
-
 def test_paper_figures_have_titles_and_units(short_run, tmp_path):
     res = {"Proposed": short_run}
     figs = [

@@ -12,9 +12,11 @@ heading, that moves the vehicle along the reference), i.e.
 ``r_d = psi_d'``. For the paper's reference psi_d is the tangent heading, so
 ``v_d = 0`` and ``u_d`` is the path speed.
 
-Long series are thinned for drawing (at most ``MAX_POINTS`` points per line,
-keeping each bucket's extreme values so peaks survive); metrics never use the
-thinned data.
+Figures hold every sample of a series. :func:`save`, which writes every figure
+of the package, draws each long line reduced to what its axes' pixel columns can
+show (the first, lowest, highest and last point of each column,
+:mod:`auvtrack.plots.reduce`), so peaks survive and an inset or zoom keeps the
+detail of its own window; the figure keeps its full data.
 """
 
 from .environment import actuators_figure, environment_figure

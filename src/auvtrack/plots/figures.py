@@ -8,10 +8,10 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from .environment import actuators_figure, environment_figure
+from .reduce import reduced_lines
 from .style import (
     CHANNELS,
     DPI,
-    MAX_POINTS,
     _all_nan,
     _as_mapping,
     _color,
@@ -39,8 +39,7 @@ def path_figure(results, *, title="Desired and actual paths in the horizontal pl
         a.grid(alpha=0.3)
     for i, (lab, r) in enumerate(results.items()):
         xx, yy = r.eta[:, 0], r.eta[:, 1]
-        step = max(len(xx) // MAX_POINTS, 1)
-        ax.plot(xx[::step], yy[::step], color=_color(lab, i), lw=1.1, label=_legend_label(lab, r))
+        ax.plot(xx, yy, color=_color(lab, i), lw=1.1, label=_legend_label(lab, r))
         m = r.t <= 10.0
         axi.plot(xx[m], yy[m], color=_color(lab, i), lw=1.0)
     ax.set_ylabel("y [m]")
@@ -295,12 +294,19 @@ def observer_figure(result, *, title=None) -> Figure:
 
 # --------------------------------------------------------------------------- saving
 def save(fig: Figure, path, dpi: int = DPI) -> Path:
-    """Save ``fig`` as PNG at ``dpi`` (atomically: the old file or the new, never half)."""
+    """Save ``fig`` as PNG at ``dpi`` (atomically: the old file or the new, never half).
+
+    Every figure the package writes goes through here, and here each long line is
+    drawn reduced to what its axes' pixel columns show (:func:`.reduce.reduced_lines`:
+    each column's first, lowest, highest and last point, every peak kept); ``fig``
+    keeps its full data.
+    """
     from ..io import save_figure
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    return save_figure(fig, path, dpi=dpi)
+    with reduced_lines(fig, dpi):
+        return save_figure(fig, path, dpi=dpi)
 
 
 def run_figures(result, out_dir, *, prefix: str = "") -> list[Path]:
@@ -313,6 +319,11 @@ def run_figures(result, out_dir, *, prefix: str = "") -> list[Path]:
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    return [save(fn(), out / f"{prefix}{name}.png") for name, fn in _run_figure_makers(result)]
+
+
+def _run_figure_makers(result) -> list:
+    """(file stem, function drawing the figure) of each figure :func:`run_figures` writes."""
     r = result
     lab = label_of(r)
     core = [
@@ -339,4 +350,4 @@ def run_figures(result, out_dir, *, prefix: str = "") -> list[Path]:
         make.append(("environment", lambda: environment_figure(r)))
     if "tau_sat" in env:
         make.append(("actuators", lambda: actuators_figure(r)))
-    return [save(fn(), out / f"{prefix}{name}.png") for name, fn in make]
+    return make

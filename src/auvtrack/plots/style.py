@@ -1,4 +1,4 @@
-"""Shared look of the figures: colours, labels, thinning, insets, saving."""
+"""Shared look of the figures: colours, labels, insets, margins."""
 
 from __future__ import annotations
 
@@ -16,6 +16,9 @@ def subplots(*args, figsize=None, **kwargs):
 
 DPI = 110
 MAX_POINTS = 4000
+"""Kept for callers of the old thinning; the figures no longer thin their series when
+they are built, :func:`auvtrack.plots.save` reduces every line to its pixel columns
+(:mod:`auvtrack.plots.reduce`)."""
 CHANNELS = (("x", "m"), ("y", "m"), (r"\psi", "rad"))
 
 
@@ -99,34 +102,10 @@ def _legend_label(label, res) -> str:
     return label
 
 
-def _thin(t, y, max_points=MAX_POINTS):
-    """Thin (t, y) to about max_points, keeping each bucket's min and max."""
-    t = np.asarray(t)
-    y = np.asarray(y)
-    n = t.shape[0]
-    if n <= max_points:
-        return t, y
-    b = max(int(np.ceil(2 * n / max_points)), 2)
-    m = (n // b) * b
-    tb = t[:m].reshape(-1, b)
-    yb = y[:m].reshape(-1, b)
-    with np.errstate(invalid="ignore"):
-        safe = np.where(np.isnan(yb), 0.0, yb)
-        i_min = np.argmin(safe, axis=1)
-        i_max = np.argmax(safe, axis=1)
-    rows = np.arange(yb.shape[0])
-    lo, hi = np.minimum(i_min, i_max), np.maximum(i_min, i_max)
-    tt = np.stack([tb[rows, lo], tb[rows, hi]], 1).ravel()
-    yy = np.stack([yb[rows, lo], yb[rows, hi]], 1).ravel()
-    if m < n:
-        tt = np.concatenate([tt, t[m:]])
-        yy = np.concatenate([yy, y[m:]])
-    return tt, yy
-
-
 def _plot(ax, t, y, **kw):
-    tt, yy = _thin(t, y)
-    return ax.plot(tt, yy, **kw)
+    """``ax.plot`` of the whole series: :func:`auvtrack.plots.save` reduces each line to
+    its axes' pixel columns when the figure is written, so a zoom still has every sample."""
+    return ax.plot(t, y, **kw)
 
 
 def _all_nan(*arrays) -> bool:

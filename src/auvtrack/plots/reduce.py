@@ -1,0 +1,183 @@
+"""Lines reduced to what the pixel columns of their axes can show, at the time a figure is saved.
+
+A run records 90,001 samples per series; an axes 700 pixels wide can show, in each
+pixel column, only the vertical span the line covers there and where it enters and
+leaves it. :func:`reduced_lines` replaces the data of every long line of a figure by
+the first, lowest, highest and last point of each run of consecutive points that fall
+in one pixel column of the line's own axes (the M4 aggregation of Jugel et al., "M4: a
+visualization-oriented time series data aggregation", VLDB 2014), draws, and puts the
+full data back. Kept points stay in their original order, so the reduced polyline is
+a subsequence of the original that touches every extreme of every column: peaks are
+never lost and the rasterised line differs from the full one only by antialiasing.
+
+Every axes reduces over its own x-window at the save dpi, so an inset or a zoom keeps
+the detail of its window; a figure built and saved by hand (``fig.savefig``) or shown
+interactively keeps all its data.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+from collections.abc import Iterator
+
+import numpy as np
+
+MIN_POINTS_PER_COLUMN = 4
+"""A line is reduced only when it has at least this many points per pixel column of its
+axes: M4 keeps up to four per column, so a shorter line would gain nothing."""
+
+
+def envelope_indices(px, y) -> np.ndarray:
+    """Indices of the points that draw the same polyline at one-pixel column width.
+
+    Parameters
+    ----------
+    px : (n,) float
+        Horizontal position of each point in display pixels (any order: the points
+        are grouped only while consecutive points stay in one column).
+    y : (n,) float
+        Vertical value of each point, in data units or pixels (only its order matters
+        within a column, so any increasing or decreasing scale gives the same result).
+
+    Returns
+    -------
+    (m,) int, increasing
+        For each maximal run of consecutive finite points in one pixel column
+        (``floor(px)``), its first, last, lowest and highest point (the first of equal
+        values); for each run of non-finite points (a gap), its first point, so the gap
+        stays a gap. Always contains 0 and n - 1.
+    """
+    px = np.asarray(px, dtype=float)
+    y = np.asarray(y, dtype=float)
+    n = y.shape[0]
+    if n <= 2:
+        return np.arange(n)
+    finite = np.isfinite(px) & np.isfinite(y)
+    # one key per pixel column; every non-finite point gets the same key, so a gap
+    # of any length is one group
+    col = np.where(finite, np.floor(np.where(finite, px, 0.0)), -np.inf)
+    start = np.empty(n, dtype=bool)
+    start[0] = True
+    np.not_equal(col[1:], col[:-1], out=start[1:])
+    starts = np.flatnonzero(start)
+    ends = np.append(starts[1:], n) - 1
+    group = np.cumsum(start) - 1
+    yv = np.where(finite, y, 0.0)
+    lo = np.minimum.reduceat(yv, starts)[group]
+    hi = np.maximum.reduceat(yv, starts)[group]
+    keep = [starts, ends[finite[starts]], np.array([0, n - 1])]
+    for hit in (yv == lo, yv == hi):
+        cand = np.flatnonzero(hit & finite)
+        g = group[cand]
+        first = np.ones(cand.shape[0], dtype=bool)
+        np.not_equal(g[1:], g[:-1], out=first[1:])
+        keep.append(cand[first])
+    return np.unique(np.concatenate(keep))
+
+
+def _pixel_box(ax, dpi: float) -> tuple[float, float]:
+    """(left edge, width) of ``ax`` in display pixels when its figure is drawn at ``dpi``.
+
+    An inset's place is computed by its locator at draw time (its parent may have moved
+    since it was made), so the locator is asked here too."""
+    fig = ax.get_figure(root=False)
+    locator = ax.get_axes_locator()
+    pos = locator(ax, None) if locator is not None else ax.get_position()
+    box = pos.transformed(fig.transSubfigure)
+    scale = dpi / fig.dpi
+    return box.x0 * scale, box.width * scale
+
+
+def _reducible(line, ax, columns: int) -> bool:
+    if line.get_transform() is not ax.transData:
+        return False  # axhline and friends: x in axes coordinates, two points
+    if line.get_marker() not in (None, "", " ", "None", "none"):
+        return False  # every marker is a point the reader sees
+    if line.get_drawstyle() != "default":
+        return False  # a step plot's corners are drawn between points
+    return len(line.get_xdata(orig=False)) >= MIN_POINTS_PER_COLUMN * columns
+
+
+def reduce_line(line, ax, dpi: float) -> bool:
+    """Replace the data of ``line`` by its pixel-column envelope in ``ax`` at ``dpi``.
+
+    Returns whether the line was reduced (lines with markers, step plots, lines with
+    fewer than :data:`MIN_POINTS_PER_COLUMN` points per column, and lines not in data
+    coordinates are left alone). The caller puts the original data back
+    (:func:`reduced_lines` does).
+    """
+    left, width = _pixel_box(ax, dpi)
+    columns = max(int(math.ceil(width)), 1)
+    if not _reducible(line, ax, columns):
+        return False
+    try:
+        x = np.asarray(line.get_xdata(orig=False), dtype=float)
+        y = np.asarray(line.get_ydata(orig=False), dtype=float)
+    except (TypeError, ValueError):
+        return False  # data the unit machinery converts in ways not ours to guess
+    if x.shape != y.shape or x.ndim != 1:
+        return False
+    scale = ax.xaxis.get_transform()
+    x0, x1 = scale.transform(np.asarray(ax.get_xlim(), dtype=float))
+    if not (np.isfinite(x0) and np.isfinite(x1)) or x0 == x1:
+        return False
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sx = scale.transform(x)
+    if np.any(np.isfinite(x) & ~np.isfinite(sx)):
+        return False  # x <= 0 on a log axis: matplotlib's clipping, not ours to imitate
+    px = left + (sx - x0) / (x1 - x0) * width
+    # everything left (right) of the window is one column: invisible but for the segment
+    # that crosses into the window, which keeps its end points
+    px = np.clip(px, left - 1.0, left + width + 1.0)
+    idx = envelope_indices(px, y)
+    if idx.shape[0] >= x.shape[0]:
+        return False
+    xo, yo = line.get_xdata(orig=True), line.get_ydata(orig=True)
+    line.set_data(np.asarray(xo)[idx], np.asarray(yo)[idx])
+    return True
+
+
+def _all_axes(fig) -> Iterator:
+    """Every axes of ``fig``: its own, their insets (child axes) and those of subfigures."""
+    stack = list(fig.axes)
+    for sub in getattr(fig, "subfigs", ()):
+        stack.extend(_all_axes(sub))
+    seen = set()
+    while stack:
+        ax = stack.pop()
+        if id(ax) in seen:
+            continue
+        seen.add(id(ax))
+        yield ax
+        stack.extend(getattr(ax, "child_axes", ()))
+
+
+@contextlib.contextmanager
+def reduced_lines(fig, dpi: float):
+    """While the block runs, every long line of ``fig`` holds only what ``dpi`` can show.
+
+    Each rectilinear axes (insets included) reduces its lines over its own current
+    x-window and pixel width with :func:`reduce_line`; on exit every line gets back the
+    data it had, so the figure is unchanged for whoever holds it. The view limits are
+    settled (autoscaled from the full data) before any line is reduced.
+
+    Yields
+    ------
+    int
+        The number of lines reduced.
+    """
+    changed = []
+    try:
+        for ax in _all_axes(fig):
+            if ax.name != "rectilinear":
+                continue  # polar, 3-D, ...: pixel columns are not along x
+            ax.get_xlim(), ax.get_ylim()  # autoscale now, from the full data
+            for line in ax.get_lines():
+                orig = (line.get_xdata(orig=True), line.get_ydata(orig=True))
+                if reduce_line(line, ax, dpi):
+                    changed.append((line, orig))
+        yield len(changed)
+    finally:
+        for line, (x, y) in changed:
+            line.set_data(x, y)
