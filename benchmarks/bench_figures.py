@@ -1,8 +1,10 @@
 """Drawing the figures of a run: every line reduced to its pixel columns, against every sample.
 
-Run by hand (not in CI): ``python benchmarks/bench_figures.py [--repeats N] [--controller K]``.
+Run by hand (not in CI):
+``python benchmarks/bench_figures.py [--repeats N] [--controller K] [--duration S]``.
 
-Simulates the paper scenario (90 s at 1 ms, 90,001 samples per series), builds each
+Simulates the paper scenario (90 s at 1 ms, 90,001 samples per series, or ``--duration``
+seconds: 900 gives 900,001), builds each
 figure of ``auvtrack run`` (:func:`auvtrack.plots.run_figures`) once, and writes it to a
 PNG in memory at the package's dpi two ways, alternating, round after round: as
 :func:`auvtrack.plots.save` draws it (each line reduced to the first, lowest, highest
@@ -37,6 +39,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--controller", default="proposed")
+    ap.add_argument(
+        "--duration", type=float, default=90.0, help="seconds simulated (the paper: 90)"
+    )
     args = ap.parse_args()
 
     import auvtrack
@@ -44,7 +49,7 @@ def main() -> None:
     from auvtrack.plots.figures import _run_figure_makers
     from auvtrack.plots.reduce import reduced_lines
 
-    result = auvtrack.simulate(auvtrack.scenarios.paper(args.controller))
+    result = auvtrack.simulate(auvtrack.scenarios.paper(args.controller, duration=args.duration))
 
     def full(fig):
         fig.savefig(io.BytesIO(), format="png", dpi=DPI)
@@ -76,7 +81,8 @@ def main() -> None:
         rows.append((name, reduced_points(fig), _points(fig), best["reduced"], best["full"]))
 
     print(
-        f"{args.controller}, paper scenario, {len(result.t):,} samples per series, "
+        f"{args.controller}, paper scenario ({args.duration:g} s), {len(result.t):,} samples "
+        "per series, "
         f"{DPI} dpi PNG, best of {args.repeats}"
     )
     head = f"{'figure':<20} {'points drawn':>22}   {'save CPU [s]':>17}   {'save wall [s]':>17}"

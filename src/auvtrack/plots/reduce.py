@@ -53,26 +53,30 @@ def envelope_indices(px, y) -> np.ndarray:
     n = y.shape[0]
     if n <= 2:
         return np.arange(n)
-    finite = np.isfinite(px) & np.isfinite(y)
-    # one key per pixel column; every non-finite point gets the same key, so a gap
-    # of any length is one group
-    col = np.where(finite, np.floor(np.where(finite, px, 0.0)), -np.inf)
+    col = np.floor(px)
+    finite = np.isfinite(col)
+    finite &= np.isfinite(y)
+    gaps = not finite.all()
+    if gaps:
+        # every non-finite point gets the same key, so a gap of any length is one group
+        col[~finite] = -np.inf
+        y = np.where(finite, y, 0.0)
     start = np.empty(n, dtype=bool)
     start[0] = True
     np.not_equal(col[1:], col[:-1], out=start[1:])
     starts = np.flatnonzero(start)
-    ends = np.append(starts[1:], n) - 1
-    group = np.cumsum(start) - 1
-    yv = np.where(finite, y, 0.0)
-    lo = np.minimum.reduceat(yv, starts)[group]
-    hi = np.maximum.reduceat(yv, starts)[group]
-    keep = [starts, ends[finite[starts]], np.array([0, n - 1])]
-    for hit in (yv == lo, yv == hi):
-        cand = np.flatnonzero(hit & finite)
-        g = group[cand]
-        first = np.ones(cand.shape[0], dtype=bool)
-        np.not_equal(g[1:], g[:-1], out=first[1:])
-        keep.append(cand[first])
+    counts = np.diff(starts, append=n)
+    keep = [starts, starts + counts - 1, np.array([0, n - 1])]
+    if gaps:
+        keep[1] = keep[1][finite[starts]]
+    index = np.arange(n)
+    for extreme in (np.minimum, np.maximum):
+        hit = y == np.repeat(extreme.reduceat(y, starts), counts)
+        if gaps:
+            hit &= finite
+        # the first hit of each group (a saturated input hits many times); n where none
+        first = np.minimum.reduceat(np.where(hit, index, n), starts)
+        keep.append(first[first < n])
     return np.unique(np.concatenate(keep))
 
 
@@ -96,7 +100,14 @@ def _reducible(line, ax, columns: int) -> bool:
         return False  # every marker is a point the reader sees
     if line.get_drawstyle() != "default":
         return False  # a step plot's corners are drawn between points
-    return len(line.get_xdata(orig=False)) >= MIN_POINTS_PER_COLUMN * columns
+    return np.size(line.get_xdata(orig=True)) >= MIN_POINTS_PER_COLUMN * columns
+
+
+def _floats(values) -> np.ndarray:
+    """``values`` as a flat float array, masked entries NaN (as matplotlib draws them)."""
+    if np.ma.isMaskedArray(values):
+        return np.ma.filled(values.astype(float), np.nan).ravel()
+    return np.asarray(values, dtype=float).ravel()
 
 
 def reduce_line(line, ax, dpi: float) -> bool:
@@ -111,29 +122,36 @@ def reduce_line(line, ax, dpi: float) -> bool:
     columns = max(int(math.ceil(width)), 1)
     if not _reducible(line, ax, columns):
         return False
+    xo, yo = line.get_xdata(orig=True), line.get_ydata(orig=True)
     try:
-        x = np.asarray(line.get_xdata(orig=False), dtype=float)
-        y = np.asarray(line.get_ydata(orig=False), dtype=float)
+        # the original data converted as the line's draw converts it, without making
+        # the line rebuild its path from the full data
+        x = _floats(line.convert_xunits(xo))
+        y = _floats(line.convert_yunits(yo))
     except (TypeError, ValueError):
         return False  # data the unit machinery converts in ways not ours to guess
-    if x.shape != y.shape or x.ndim != 1:
+    if x.shape != y.shape or np.ndim(xo) != 1:
         return False
-    scale = ax.xaxis.get_transform()
-    x0, x1 = scale.transform(np.asarray(ax.get_xlim(), dtype=float))
+    x0, x1 = ax.get_xlim()
+    if ax.get_xscale() != "linear":
+        scale = ax.xaxis.get_transform()
+        x0, x1 = scale.transform(np.array([x0, x1], dtype=float))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            sx = scale.transform(x)
+        if np.any(np.isfinite(x) & ~np.isfinite(sx)):
+            return False  # x <= 0 on a log axis: matplotlib's clipping, not ours to imitate
+        x = sx
     if not (np.isfinite(x0) and np.isfinite(x1)) or x0 == x1:
         return False
-    with np.errstate(invalid="ignore", divide="ignore"):
-        sx = scale.transform(x)
-    if np.any(np.isfinite(x) & ~np.isfinite(sx)):
-        return False  # x <= 0 on a log axis: matplotlib's clipping, not ours to imitate
-    px = left + (sx - x0) / (x1 - x0) * width
+    px = x - x0
+    px *= width / (x1 - x0)
+    px += left
     # everything left (right) of the window is one column: invisible but for the segment
     # that crosses into the window, which keeps its end points
-    px = np.clip(px, left - 1.0, left + width + 1.0)
+    np.clip(px, left - 1.0, left + width + 1.0, out=px)
     idx = envelope_indices(px, y)
     if idx.shape[0] >= x.shape[0]:
         return False
-    xo, yo = line.get_xdata(orig=True), line.get_ydata(orig=True)
     line.set_data(np.asarray(xo)[idx], np.asarray(yo)[idx])
     return True
 
