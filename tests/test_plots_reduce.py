@@ -161,17 +161,23 @@ def test_markers_steps_short_lines_and_axes_lines_are_left_alone():
         assert len(short.get_xdata()) == m and len(level.get_xdata()) == 2
 
 
-def test_the_pixel_box_is_where_agg_draws_the_axes_and_its_inset():
-    fig, ax = plots.subplots(figsize=(8, 4))
+def test_the_pixel_box_is_where_agg_draws_the_axes_and_their_insets():
+    fig, (ax, sq) = plots.subplots(1, 2, figsize=(8, 4))
     axi = ax.inset_axes((0.45, 0.5, 0.5, 0.42))
-    fig.subplots_adjust(left=0.2, right=0.9)  # moves the parent after the inset was made
-    boxes = [_pixel_box(a, DPI) for a in (ax, axi)]
+    sqi = sq.inset_axes((0.1, 0.1, 0.8, 0.3))
+    for a in (sq, sqi):
+        a.plot([0.0, 1.0], [0.0, 3.0])
+        a.set_aspect("equal")  # drawn narrower than the place it was given
+    fig.subplots_adjust(left=0.2, right=0.9)  # moves the parents after the insets were made
+    axes = (ax, axi, sq, sqi)
+    boxes = [_pixel_box(a, DPI) for a in axes]
     fig.set_dpi(DPI)
     FigureCanvasAgg(fig).draw()
-    for a, (left, width) in zip((ax, axi), boxes, strict=True):
+    for a, (left, width) in zip(axes, boxes, strict=True):
         assert left == pytest.approx(a.bbox.x0, abs=1e-6)
         assert width == pytest.approx(a.bbox.width, abs=1e-6)
-    assert set(_all_axes(fig)) == {ax, axi}
+    assert sqi.bbox.width < 0.5 * sq.bbox.width
+    assert set(_all_axes(fig)) == set(axes)
 
 
 def test_an_inset_keeps_the_detail_of_its_own_window():

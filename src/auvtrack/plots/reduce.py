@@ -80,15 +80,19 @@ def envelope_indices(px, y) -> np.ndarray:
     return np.unique(np.concatenate(keep))
 
 
-def _pixel_box(ax, dpi: float) -> tuple[float, float]:
-    """(left edge, width) of ``ax`` in display pixels when its figure is drawn at ``dpi``.
+def _pixel_box(ax, dpi: float) -> tuple[float, float] | None:
+    """(left edge, width) of ``ax`` in display pixels when its figure is drawn at ``dpi``,
+    or None when its place is known only while drawing.
 
-    An inset's place is computed by its locator at draw time (its parent may have moved
-    since it was made), so the locator is asked here too."""
+    Placed as its draw places it: an inset by its locator (its parent may have moved
+    since it was made), then shrunk to its aspect ratio, if fixed."""
     fig = ax.get_figure(root=False)
     locator = ax.get_axes_locator()
-    pos = locator(ax, None) if locator is not None else ax.get_position()
-    box = pos.transformed(fig.transSubfigure)
+    try:
+        ax.apply_aspect(locator(ax, None) if locator is not None else None)
+    except (AttributeError, TypeError):
+        return None  # a locator that needs the renderer (mpl_toolkits' anchored ones)
+    box = ax.get_position().transformed(fig.transSubfigure)
     scale = dpi / fig.dpi
     return box.x0 * scale, box.width * scale
 
@@ -118,7 +122,10 @@ def reduce_line(line, ax, dpi: float) -> bool:
     coordinates are left alone). The caller puts the original data back
     (:func:`reduced_lines` does).
     """
-    left, width = _pixel_box(ax, dpi)
+    placed = _pixel_box(ax, dpi)
+    if placed is None:
+        return False
+    left, width = placed
     columns = max(int(math.ceil(width)), 1)
     if not _reducible(line, ax, columns):
         return False
