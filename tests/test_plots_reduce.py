@@ -7,7 +7,9 @@ import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 from auvtrack import plots
+from auvtrack.plots import reduce
 from auvtrack.plots.reduce import (
+    DASH_COLUMNS_PER_PIXEL,
     MIN_POINTS_PER_COLUMN,
     _all_axes,
     _pixel_box,
@@ -205,12 +207,23 @@ def test_an_inset_keeps_the_detail_of_its_own_window():
 
 
 # --------------------------------------------------------------------------- the pixels
-def test_a_noisy_series_draws_the_same_pixels_and_a_stride_does_not():
+@pytest.mark.parametrize("grid", ["uniform", "non-uniform", "with gaps"])
+def test_a_noisy_series_draws_the_same_pixels_and_a_stride_does_not(grid):
     t, y = _noisy()
+    if grid == "non-uniform":  # 89,000 samples on the first half, 1,001 on the second
+        # (fewer than four a column there: the reduction keeps every one)
+        t = np.concatenate(
+            [np.linspace(0.0, 45.0, 89_000, endpoint=False), np.linspace(45, 90, 1001)]
+        )
+    elif grid == "with gaps":
+        y[20_000:26_000] = np.nan
+        y[60_000] = np.nan
     fig, ax = plots.subplots(figsize=(8, 4))
     ax.plot(t, y, lw=1.0)
     ax.plot(t, np.sin(t), "--", lw=1.0)
     assert _differing(fig) < MAX_DIFF_FRACTION
+    if grid != "uniform":
+        return
     # the test can tell: keeping every 45th sample (the same ~2,000 points) loses the
     # spike and the noise's extremes, visibly
     fig2, ax2 = plots.subplots(figsize=(8, 4))
@@ -219,6 +232,20 @@ def test_a_noisy_series_draws_the_same_pixels_and_a_stride_does_not():
     ax2.lines[0].set_data(t[::45], y[::45])
     strided = _rgba(fig2, reduce=False)
     assert (np.abs(full - strided).max(axis=2) > DIFF_LEVEL).mean() > MAX_DIFF_FRACTION
+
+
+@pytest.mark.parametrize("style", ["--", ":", (0, (6, 2, 1, 2))])
+def test_dashed_lines_are_reduced_finer_and_keep_their_dashes(style, monkeypatch):
+    t = np.linspace(0.0, 90.0, 90_001)
+    fig, ax = plots.subplots(figsize=(8, 4))
+    (line,) = ax.plot(t, np.sin(t), ls=style, lw=1.0)
+    _, width = _pixel_box(ax, DPI)
+    with reduced_lines(fig, DPI) as n:
+        assert n == 1 and 2 * width < len(line.get_xdata()) <= 4 * DASH_COLUMNS_PER_PIXEL * width
+    assert _differing(fig) < MAX_DIFF_FRACTION
+    # one column per pixel shortens the curve enough to shift the far dashes visibly
+    monkeypatch.setattr(reduce, "DASH_COLUMNS_PER_PIXEL", 1)
+    assert _differing(fig) > MAX_DIFF_FRACTION
 
 
 @pytest.mark.parametrize(

@@ -27,6 +27,12 @@ MIN_POINTS_PER_COLUMN = 4
 """A line is reduced only when it has at least this many points per pixel column of its
 axes: M4 keeps up to four per column, so a shorter line would gain nothing."""
 
+DASH_COLUMNS_PER_PIXEL = 8
+"""A dashed or dotted line is reduced over this many columns per pixel. Its dashes are
+laid along the path's length, and one point per pixel column shortens a smooth curve
+by about 0.04 % (3 px over the 8,800 px of a 90 s sine at 110 dpi), enough to shift the
+dashes at its far end by half a period; at eight per pixel the shift is invisible."""
+
 
 def envelope_indices(px, y) -> np.ndarray:
     """Indices of the points that draw the same polyline at one-pixel column width.
@@ -97,14 +103,20 @@ def _pixel_box(ax, dpi: float) -> tuple[float, float] | None:
     return box.x0 * scale, box.width * scale
 
 
-def _reducible(line, ax, columns: int) -> bool:
+def _columns_per_pixel(line, ax) -> int | None:
+    """How finely ``line`` may be reduced: columns per pixel, or None to leave it alone."""
     if line.get_transform() is not ax.transData:
-        return False  # axhline and friends: x in axes coordinates, two points
+        return None  # axhline and friends: x in axes coordinates, two points
     if line.get_marker() not in (None, "", " ", "None", "none"):
-        return False  # every marker is a point the reader sees
+        return None  # every marker is a point the reader sees
     if line.get_drawstyle() != "default":
-        return False  # a step plot's corners are drawn between points
-    return np.size(line.get_xdata(orig=True)) >= MIN_POINTS_PER_COLUMN * columns
+        return None  # a step plot's corners are drawn between points
+    style = line.get_linestyle()
+    if style in ("-", "solid"):
+        return 1
+    if style in ("None", "none", " ", ""):
+        return None  # no line: nothing to gain
+    return DASH_COLUMNS_PER_PIXEL
 
 
 def _floats(values) -> np.ndarray:
@@ -117,19 +129,22 @@ def _floats(values) -> np.ndarray:
 def reduce_line(line, ax, dpi: float) -> bool:
     """Replace the data of ``line`` by its pixel-column envelope in ``ax`` at ``dpi``.
 
-    Returns whether the line was reduced (lines with markers, step plots, lines with
-    fewer than :data:`MIN_POINTS_PER_COLUMN` points per column, and lines not in data
-    coordinates are left alone). The caller puts the original data back
+    Returns whether the line was reduced. Lines with markers, step plots, lines with
+    fewer than :data:`MIN_POINTS_PER_COLUMN` points per column and lines not in data
+    coordinates are left alone; dashed and dotted lines are reduced over
+    :data:`DASH_COLUMNS_PER_PIXEL` columns per pixel. The caller puts the original data back
     (:func:`reduced_lines` does).
     """
     placed = _pixel_box(ax, dpi)
     if placed is None:
         return False
     left, width = placed
-    columns = max(int(math.ceil(width)), 1)
-    if not _reducible(line, ax, columns):
+    per_pixel = _columns_per_pixel(line, ax)
+    if per_pixel is None:
         return False
     xo, yo = line.get_xdata(orig=True), line.get_ydata(orig=True)
+    if np.size(xo) < MIN_POINTS_PER_COLUMN * per_pixel * max(math.ceil(width), 1):
+        return False
     try:
         # the original data converted as the line's draw converts it, without making
         # the line rebuild its path from the full data
@@ -156,6 +171,8 @@ def reduce_line(line, ax, dpi: float) -> bool:
     # everything left (right) of the window is one column: invisible but for the segment
     # that crosses into the window, which keeps its end points
     np.clip(px, left - 1.0, left + width + 1.0, out=px)
+    if per_pixel != 1:
+        px *= per_pixel
     idx = envelope_indices(px, y)
     if idx.shape[0] >= x.shape[0]:
         return False
