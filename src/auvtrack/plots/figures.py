@@ -55,11 +55,13 @@ def path_figure(results, *, title="Desired and actual paths in the horizontal pl
 
 def _channels_figure(results, key, ylabel_fmt, title, *, zoom_t0=10.0) -> Figure:
     results = _as_mapping(results)
+    # each series once: Result derives eta_e and eta_e_dot anew at every access
+    series = {lab: getattr(r, key) for lab, r in results.items()}
     fig, axes = subplots(3, 1, figsize=(8, 7.5), sharex=True)
     for c, (ax, (ch, unit)) in enumerate(zip(axes, CHANNELS, strict=True)):
         arrs, ts = [], []
         for i, (lab, r) in enumerate(results.items()):
-            y = getattr(r, key)[:, c]
+            y = series[lab][:, c]
             _plot(ax, r.t, y, color=_color(lab, i), lw=1.0, label=_legend_label(lab, r))
             arrs.append(y)
             ts.append(r.t)
@@ -71,7 +73,7 @@ def _channels_figure(results, key, ylabel_fmt, title, *, zoom_t0=10.0) -> Figure
             axi = _inset(ax, (0.4, 0.45, 0.57, 0.5))
             for i, (lab, r) in enumerate(results.items()):
                 m = r.t >= zoom_t0
-                _plot(axi, r.t[m], getattr(r, key)[m, c], color=_color(lab, i), lw=0.8)
+                _plot(axi, r.t[m], series[lab][m, c], color=_color(lab, i), lw=0.8)
             _steady_ylim(axi, arrs, ts, zoom_t0)
             axi.set_title(f"t ≥ {zoom_t0:g} s", fontsize=7, pad=2)
     axes[0].legend(loc="upper left", fontsize=8, ncol=2)
