@@ -9,10 +9,10 @@ from matplotlib.figure import Figure
 
 from ..io import save_figure
 from .environment import actuators_figure, environment_figure
+from .reduce import reduced_lines
 from .style import (
     CHANNELS,
     DPI,
-    MAX_POINTS,
     _all_nan,
     _as_mapping,
     _color,
@@ -40,8 +40,7 @@ def path_figure(results, *, title="Desired and actual paths in the horizontal pl
         a.grid(alpha=0.3)
     for i, (lab, r) in enumerate(results.items()):
         xx, yy = r.eta[:, 0], r.eta[:, 1]
-        step = max(len(xx) // MAX_POINTS, 1)
-        ax.plot(xx[::step], yy[::step], color=_color(lab, i), lw=1.1, label=_legend_label(lab, r))
+        ax.plot(xx, yy, color=_color(lab, i), lw=1.1, label=_legend_label(lab, r))
         m = r.t <= 10.0
         axi.plot(xx[m], yy[m], color=_color(lab, i), lw=1.0)
     ax.set_ylabel("y [m]")
@@ -57,11 +56,13 @@ def path_figure(results, *, title="Desired and actual paths in the horizontal pl
 
 def _channels_figure(results, key, ylabel_fmt, title, *, zoom_t0=10.0) -> Figure:
     results = _as_mapping(results)
+    # each series once: Result derives eta_e and eta_e_dot anew at every access
+    series = {lab: getattr(r, key) for lab, r in results.items()}
     fig, axes = subplots(3, 1, figsize=(8, 7.5), sharex=True)
     for c, (ax, (ch, unit)) in enumerate(zip(axes, CHANNELS, strict=True)):
         arrs, ts = [], []
         for i, (lab, r) in enumerate(results.items()):
-            y = getattr(r, key)[:, c]
+            y = series[lab][:, c]
             _plot(ax, r.t, y, color=_color(lab, i), lw=1.0, label=_legend_label(lab, r))
             arrs.append(y)
             ts.append(r.t)
@@ -73,7 +74,7 @@ def _channels_figure(results, key, ylabel_fmt, title, *, zoom_t0=10.0) -> Figure
             axi = _inset(ax, (0.4, 0.45, 0.57, 0.5))
             for i, (lab, r) in enumerate(results.items()):
                 m = r.t >= zoom_t0
-                _plot(axi, r.t[m], getattr(r, key)[m, c], color=_color(lab, i), lw=0.8)
+                _plot(axi, r.t[m], series[lab][m, c], color=_color(lab, i), lw=0.8)
             _steady_ylim(axi, arrs, ts, zoom_t0)
             axi.set_title(f"t ≥ {zoom_t0:g} s", fontsize=7, pad=2)
     axes[0].legend(loc="upper left", fontsize=8, ncol=2)
@@ -296,10 +297,17 @@ def observer_figure(result, *, title=None) -> Figure:
 
 # --------------------------------------------------------------------------- saving
 def save(fig: Figure, path, dpi: int = DPI) -> Path:
-    """Save ``fig`` as PNG at ``dpi`` (atomically: the old file or the new, never half)."""
+    """Save ``fig`` as PNG at ``dpi`` (atomically: the old file or the new, never half).
+
+    Every figure the package writes goes through here, and here each long line is
+    drawn reduced to what its axes' pixel columns show (:func:`.reduce.reduced_lines`:
+    each column's first, lowest, highest and last point, every peak kept); ``fig``
+    keeps its full data.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    return save_figure(fig, path, dpi=dpi)
+    with reduced_lines(fig, dpi):
+        return save_figure(fig, path, dpi=dpi)
 
 
 def run_figures(result, out_dir, *, prefix: str = "") -> list[Path]:
@@ -312,6 +320,11 @@ def run_figures(result, out_dir, *, prefix: str = "") -> list[Path]:
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    return [save(fn(), out / f"{prefix}{name}.png") for name, fn in _run_figure_makers(result)]
+
+
+def _run_figure_makers(result) -> list:
+    """(file stem, function drawing the figure) of each figure :func:`run_figures` writes."""
     r = result
     lab = label_of(r)
     core = [
@@ -338,4 +351,4 @@ def run_figures(result, out_dir, *, prefix: str = "") -> list[Path]:
         make.append(("environment", lambda: environment_figure(r)))
     if "tau_sat" in env:
         make.append(("actuators", lambda: actuators_figure(r)))
-    return [save(fn(), out / f"{prefix}{name}.png") for name, fn in make]
+    return make
