@@ -73,7 +73,8 @@ def test_campaign_logs_resumes_and_refuses_another(tmp_path):
     assert seen == [3, 4, 5, 6] and again.resumed == 3 and again.dropped == 2
     assert again.rows == full.rows
     rows, dropped = read_log(log, ("sample", "controller"))
-    assert len(rows) == 6 + 1 - 1 and dropped == 1  # the duplicate stays dropped on read
+    assert len(rows) == 6 and dropped == 0  # the resume rewrote the log clean
+    assert len(log.read_text().splitlines()) == 6
     # more samples extend the same campaign; another seed is another campaign
     bigger = run_campaign(parse_campaign(small(samples=4)), tmp_path, workers=1, resume=True)
     assert bigger.resumed == 6 and bigger.rows[:6] == full.rows

@@ -103,17 +103,17 @@ def test_bad_scheduler_is_a_config_error(tmp_path, capsys):
 
 def _die_once(marker):
     """Installed on one worker: its next batch kills the worker process (kill -9 alike)."""
-    import auvtrack.engines as eng
+    import auvtrack.runs.engine as eng
 
-    real = eng.run_configs
+    real = eng.run_batch
 
-    def dying(configs, **kw):
+    def dying(payloads, *args, **kw):
         if not os.path.exists(marker):
             open(marker, "w").close()
             os._exit(9)
-        return real(configs, **kw)
+        return real(payloads, *args, **kw)
 
-    eng.run_configs = dying
+    eng.run_batch = dying
 
 
 @pytest.mark.slow

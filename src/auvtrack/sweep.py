@@ -2,37 +2,46 @@
 
 A sweep is a base config (a TOML table, as for ``auvtrack run``) plus a grid of
 overrides given by dotted key (``"controller.feedback_gain": [4, 6, 8]``) and a
-list of seeds. Every case is validated before the first one runs. The cases run
-through :mod:`auvtrack.engines`: on one machine, many cases per compiled call on every
-core (:func:`~auvtrack.sim.simulate_batch`, metrics summed in the loop, no time series
+list of seeds. Every case is validated before the first one runs. A sweep expands its
+cases and summarises their rows; running them is the stack of :mod:`auvtrack.runs`: on
+one machine, many cases per compiled call on every core
+(:func:`~auvtrack.sim.simulate_batch`, metrics summed in the loop, no time series
 kept); on a Dask cluster with ``scheduler=``; or on any ``concurrent.futures.Executor``.
-Each finished case is appended at once to ``cases.jsonl`` (and ``cases.csv``) in the output folder
-(:class:`~auvtrack.io.CaseLog`), so an interrupted sweep loses nothing and
-``resume=True`` skips what is done. A case that diverges is recorded with its
+Each finished case is appended at once to ``cases.jsonl`` (and ``cases.csv``) in the
+output folder (:class:`~auvtrack.io.CaseLog`), so an interrupted sweep loses nothing
+and ``resume=True`` skips what is done. A case that diverges is recorded with its
 status and time; the sweep goes on. The output folder is locked for the whole
-sweep (:class:`~auvtrack.io.FolderLock`). Local cases run on threads of this process, so
-nothing outlives it; the processes of an Executor's pool die with it (:mod:`auvtrack._workers`).
+sweep (:class:`~auvtrack.runs.CaseFolder`). Local cases run on threads of this process,
+so nothing outlives it; the processes of an Executor's pool die with it
+(:mod:`auvtrack._workers`).
 """
 
 from __future__ import annotations
 
 import copy
+import dataclasses
 import itertools
 import json
 import math
 import operator
-import os
 import tomllib
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor
-from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ._validation import ConfigError
-from ._workers import Interrupted, terminate_on_signals
-from .io import CaseLog, FolderLock, is_final, write_json
-from .sim.accumulate import METRICS as METRIC_COLUMNS
+from .config import parse_config
+from .io import CaseLog, is_final
+from .runs import (
+    METRIC_COLUMNS,
+    CaseFolder,
+    Engine,
+    RunAborted,
+    RunInterrupted,
+    run_batch,
+    run_cases,
+)
 
 
 def parse_value(text: str):
@@ -165,8 +174,6 @@ def expand(
     validated once, and each seed checked to lie in 0 .. MAX_SEED. Raises
     :class:`ConfigError` naming the case and field before anything runs.
     """
-    from .config import parse_config
-
     base = copy.deepcopy(base or {})
     grid = dict(grid or {})
     for key, values in grid.items():
@@ -204,9 +211,7 @@ def expand(
 def run_case(config: dict) -> dict:
     """Simulate one config and return its outcome: status, t_stop, message and metrics
     (summed in the loop at every step, as for every case of a sweep)."""
-    from .engines import run_configs
-
-    return run_configs([config])[0]
+    return run_batch([{"config": config}])[0]
 
 
 def _row(case: Case, outcome: dict) -> dict:
@@ -239,7 +244,7 @@ class SweepResult:
 
     def to_dataframe(self):
         """The rows as a pandas DataFrame (pandas must be installed)."""
-        import pandas as pd
+        import pandas as pd  # deferred: optional and slow to import
 
         return pd.DataFrame(self.rows)
 
@@ -281,60 +286,24 @@ def columns(grid_keys: Iterable[str]) -> list[str]:
     return ["case", *grid_keys, "seed", "status", "t_stop", *METRIC_COLUMNS, "message"]
 
 
-class SweepInterrupted(Interrupted):
+class SweepInterrupted(RunInterrupted):
     """A sweep stopped by SIGINT or SIGTERM: what finished is recorded, ``--resume`` finishes."""
 
     def __init__(self, signal_name: str, finished: int, total: int, out: Path | None):
-        super().__init__(signal_name)
-        self.finished, self.total, self.out = finished, total, out
-
-    def __str__(self) -> str:
-        where = f", recorded in {self.out / CaseLog.JSONL}" if self.out is not None else ""
-        return (
-            f"interrupted by {self.signal_name}: {self.finished} of {self.total} cases "
-            f"finished{where}"
-        )
+        super().__init__(signal_name, finished, total, None if out is None else out / CaseLog.JSONL)
+        self.out = out
 
 
-class SweepAborted(RuntimeError):
+class SweepAborted(RunAborted):
     """The workers died (killed, out of memory); what finished is recorded."""
 
 
-def _open_log(
-    out: Path, definition: dict, header: list[str], resume: bool, note: Callable[[str], None]
-) -> tuple[CaseLog, dict[int, dict]]:
-    """The sweep's log in ``out`` (locked by the caller): cleaned and loaded to resume,
-    else emptied. Returns the log and the final rows already done, by case."""
-    log = CaseLog(out, header)
-    defpath = out / "sweep.json"
-    done: dict[int, dict] = {}
-    if resume:
-        if defpath.exists():
-            try:
-                same = json.loads(defpath.read_text()) == json.loads(json.dumps(definition))
-            except ValueError:
-                same = False
-            if not same:
-                raise ConfigError(
-                    f"--resume: {out} holds a different sweep (base, grid or "
-                    f"seeds differ from {defpath}); use another --out or drop "
-                    f"--resume"
-                )
-        rows, repair = log.load()
-        for line in repair.messages(log.jsonl):
-            note(line)
-        done = {k: r for k, r in rows.items() if is_final(r)}
-        retry = len(rows) - len(done)
-        if retry:
-            note(
-                f"{log.jsonl}: {retry} case(s) failed for a reason other than their config; "
-                f"running them again"
-            )
-            log.rewrite(sorted(done.values(), key=lambda r: int(r["case"])))
-    else:
-        log.clear()
-    write_json(defpath, definition)
-    return log, done
+def case_folder(out: Path, grid_keys: Iterable[str]) -> CaseFolder:
+    """The folder of a sweep: ``sweep.json``, ``cases.jsonl`` and ``cases.csv``."""
+    header = columns(grid_keys)
+    return CaseFolder(
+        Path(out), lambda path: CaseLog(path, header), "sweep.json", "sweep", field="out"
+    )
 
 
 def run_sweep(
@@ -401,9 +370,6 @@ def run_sweep(
     if scheduler is not None and executor is not None:
         raise ConfigError("scheduler: give either scheduler or executor, not both")
     cases = expand(base, grid, seeds, max_cases=max_cases)
-    n_workers = workers if workers is not None else (os.cpu_count() or 1)
-    if isinstance(n_workers, bool) or not isinstance(n_workers, int) or n_workers < 1:
-        raise ConfigError(f"workers: expected a positive integer, got {workers}")
     notes: list[str] = []
 
     def _note(line: str) -> None:
@@ -411,39 +377,16 @@ def run_sweep(
         if note is not None:
             note(line)
 
-    header = columns((grid or {}).keys())
-    lock = log = None
-    done: dict[int, dict] = {}
-    if out is not None:
-        out = Path(out)
-        out.mkdir(parents=True, exist_ok=True)
-        lock = FolderLock(out, field="out", what="auvtrack sweep").acquire()
-    try:
-        if out is not None:
+    # a bad scheduler is refused before the folder is touched
+    with Engine(workers, executor, scheduler=scheduler) as engine:
+        if out is None:
+            rows = _run(cases, engine, None, {}, progress, None)
+        else:
+            out = Path(out)
+            folder = case_folder(out, (grid or {}).keys())
             definition = {"base": base or {}, "grid": grid or {}, "seeds": list(seeds)}
-            log, done = _open_log(out, definition, header, resume, _note)
-        todo = [c for c in cases if c.case_id not in done]
-        rows: dict[int, dict] = dict(done)
-
-        def record(case: Case, outcome: dict) -> None:
-            row = _row(case, outcome)
-            rows[case.case_id] = row
-            if log is not None:
-                log.append([row])
-            if progress is not None:
-                progress(len(rows), len(cases))
-
-        _run_cases(
-            todo,
-            record,
-            executor,
-            scheduler,
-            n_workers,
-            lambda sig: SweepInterrupted(sig, len(rows), len(cases), out),
-        )
-    finally:
-        if lock is not None:
-            lock.release()
+            with folder.opened(definition, resume=resume, note=_note) as opened:
+                rows = _run(cases, engine, opened.log, opened.done, progress, out)
     ordered = [rows[c.case_id] for c in cases]
     for r in ordered:  # rows read back from JSON carry None for NaN
         for k, v in r.items():
@@ -452,35 +395,23 @@ def run_sweep(
     return SweepResult(rows=ordered, out=out, notes=notes)
 
 
-def _run_cases(
-    todo: list[Case],
-    record: Callable[[Case, dict], None],
-    executor: Executor | None,
-    scheduler,
-    n_workers: int,
-    interrupted: Callable[[str], BaseException],
-) -> None:
-    """Run ``todo`` on an engine of :mod:`auvtrack.engines`, calling ``record`` as each
-    finishes; an interruption raises ``interrupted(signal name)``."""
-    from . import engines
-
+def _run(cases, engine, log, done, progress, out) -> dict[int, dict]:
+    """The rows of every case by id, running those not ``done``; a sweep's exceptions."""
     try:
-        with terminate_on_signals():
-            if scheduler is not None:
-                engines.run_dask(todo, scheduler, on_result=record)
-            elif executor is not None:
-                try:
-                    engines.run_executor(todo, executor, on_result=record, slots=n_workers)
-                except BrokenProcessPool:
-                    raise SweepAborted(
-                        "the worker processes died (killed, or out of "
-                        "memory); the finished cases are recorded, run again "
-                        "with --resume to finish"
-                    ) from None
-            else:
-                engines.run_local(todo, threads=n_workers, on_result=record)
-    except KeyboardInterrupt as exc:
-        raise interrupted(getattr(exc, "signal_name", "SIGINT")) from None
+        return run_cases(
+            cases,
+            engine,
+            key=operator.attrgetter("case_id"),
+            payload=lambda case: {"config": case.config},
+            row=_row,
+            log=log,
+            done=done,
+            progress=progress,
+        )
+    except RunInterrupted as exc:
+        raise SweepInterrupted(exc.signal_name, exc.finished, exc.total, out) from None
+    except RunAborted as exc:
+        raise SweepAborted(str(exc)) from None
 
 
 def repair(out: Path | str) -> list[str]:
@@ -495,8 +426,9 @@ def repair(out: Path | str) -> list[str]:
         grid_keys = list(json.loads((out / "sweep.json").read_text()).get("grid", {}))
     except (OSError, ValueError, AttributeError):
         pass  # no definition: the CSV gets the columns of a grid-less sweep
-    with FolderLock(out, field="--repair", what="auvtrack sweep --repair"):
-        rows, fixed = CaseLog(out, columns(grid_keys)).load()
+    folder = dataclasses.replace(case_folder(out, grid_keys), field="--repair")
+    with folder.lock("auvtrack sweep --repair"):
+        rows, fixed = folder.log(out).load()
     lines = fixed.messages(out / CaseLog.JSONL)
     lines.append(
         f"{out / CaseLog.JSONL}: {len(rows)} case(s), "

@@ -1,20 +1,21 @@
-"""An append-only JSONL log of finished cases that survives ``kill -9`` at any moment.
+"""A campaign's log, ``samples.jsonl``: the face of :class:`auvtrack.io.CaseLog` kept for
+old callers.
 
-Each finished case is one line, written with a single ``write`` of the whole line
-and then flushed and fsync'ed, so after a crash the file holds every case that
-was reported finished, plus at most one torn last line. :func:`read_log`
-discards that torn line (and truncates it away, so the next append starts on a
-fresh line) and drops duplicate keys (first wins), so resuming loses nothing and
-duplicates nothing. A folder is held by one writer at a time (:func:`lock_folder`).
+A campaign records its cases in the one case log of every stack of many runs
+(:mod:`auvtrack.io.caselog`, opened by :func:`auvtrack.campaign.runner.case_folder`):
+each finished case is one line, written with a single ``write`` of the whole line and
+then fsync'ed, so after a crash the file holds every case that was reported finished,
+plus at most one torn last line. :func:`read_log` repairs the log as a resume does: it
+drops that torn line and unreadable lines, keeps one row per key (a final row over one
+that should run again, else the later) and rewrites the file clean. A folder is held by
+one writer at a time (:func:`lock_folder`).
 """
 
 from __future__ import annotations
 
-import json
-import os
 from pathlib import Path
 
-from ..io import FolderLock, json_clean, write_bytes, write_text
+from ..io import CaseLog, FolderLock, json_clean, write_bytes, write_text
 
 __all__ = ["append_line", "read_log", "lock_folder", "json_safe", "atomic_write"]
 
@@ -24,51 +25,21 @@ def json_safe(row: dict) -> dict:
     return json_clean(row)
 
 
+def _log(path: Path, key: tuple[str, ...] = ("sample", "controller")) -> CaseLog:
+    path = Path(path)
+    return CaseLog(path.parent, [], name=path.name, csv=None, key=key)
+
+
 def append_line(path: Path, row: dict) -> None:
     """Append one JSON line and make it durable before returning."""
-    data = (json.dumps(json_safe(row), allow_nan=False) + "\n").encode()
-    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
-    try:
-        os.write(fd, data)
-        os.fsync(fd)
-    finally:
-        os.close(fd)
+    _log(path).append([row])
 
 
 def read_log(path: Path, key: tuple[str, ...]) -> tuple[list[dict], int]:
-    """Rows of the log, unique by ``key`` (first kept), and the number of lines dropped.
-
-    A last line without its newline (a write cut by a crash) is dropped and cut
-    off the file; a line that is not JSON is dropped too.
-    """
-    if not path.exists():
-        return [], 0
-    raw = path.read_bytes()
-    dropped = 0
-    if raw and not raw.endswith(b"\n"):
-        cut = raw.rfind(b"\n") + 1
-        with open(path, "r+b") as fh:
-            fh.truncate(cut)
-            fh.flush()
-            os.fsync(fh.fileno())
-        raw = raw[:cut]
-        dropped += 1
-    rows, seen = [], set()
-    for line in raw.decode("utf-8", errors="replace").splitlines():
-        if not line.strip():
-            continue
-        try:
-            row = json.loads(line)
-            k = tuple(row[c] for c in key)
-        except (json.JSONDecodeError, KeyError, TypeError):
-            dropped += 1
-            continue
-        if k in seen:
-            dropped += 1
-            continue
-        seen.add(k)
-        rows.append(row)
-    return rows, dropped
+    """Rows of the log, one per ``key``, and the number of lines dropped (torn, unreadable
+    or duplicate); the file is rewritten clean when anything was dropped."""
+    rows, repair = _log(path, tuple(key)).load()
+    return list(rows.values()), repair.dropped
 
 
 def lock_folder(folder: Path) -> FolderLock:

@@ -2,30 +2,31 @@
 
 Cases are built and validated before the first one runs: sample i's draw
 (:mod:`.draws`) sets its config keys and its plant factors, identically for
-every controller. Each case runs in a worker and only its metrics come back
-(:func:`run_case`); each finished case is one durable line of
-``DIR/samples.jsonl`` (:mod:`.log`). ``resume=True`` keeps the finished cases of
-the same campaign and runs the rest; a different campaign in the folder is
-refused. Cases are submitted sample by sample, so an interrupted campaign
+every controller. A campaign expands its cases and makes their rows; running them
+is the stack of :mod:`auvtrack.runs` (one engine, one case log, one lock): only a
+case's metrics come back, and each finished case is one durable line of
+``DIR/samples.jsonl`` (:class:`~auvtrack.io.CaseLog`). ``resume=True`` keeps the
+finished cases of the same campaign and runs the rest; a different campaign in the
+folder is refused. Cases are listed sample by sample, so an interrupted campaign
 holds complete pairs for most of its samples.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
-import os
-from collections.abc import Callable, Iterable, Iterator
-from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+import operator
+from collections.abc import Callable, Iterable
+from concurrent.futures import Executor
 from dataclasses import dataclass, field
-from multiprocessing import get_context
 from pathlib import Path
 
+from .. import runs
 from .._validation import ConfigError
-from ..sweep import METRIC_COLUMNS
+from ..config import build_scenario, build_vehicle, parse_config
+from ..io import CaseLog
+from ..runs import METRIC_COLUMNS, CaseFolder, run_batch, run_cases
 from .draws import EVALUATION, draw_sample
-from .log import append_line, atomic_write, lock_folder, read_log
 from .spec import CampaignSpec, failure_of
 from .uncertainty import apply_draw, perturb_vehicle
 
@@ -73,8 +74,6 @@ def build_cases(
 
     Raises :class:`ConfigError` naming the sample before anything runs.
     """
-    from ..config import parse_config
-
     resolved = parse_config(spec.controller_config(spec.reference, spec.base))
     labels = list(controllers or spec.controllers)
     cases = []
@@ -96,19 +95,16 @@ def build_cases(
 
 
 def resolved_vehicle(cfg):
-    from ..config import build_vehicle
-
+    """The nominal vehicle of a parsed config."""
     return build_vehicle(cfg.vehicle)
 
 
 def case_scenario(payload: dict):
-    """(Scenario, metrics t0) of one case.
+    """(Scenario, metrics t0) of one case: the build of the campaign's :class:`Engine`.
 
     The controller is built from the nominal config; only then is the plant
     swapped for the perturbed one, so no plant error reaches a controller's model.
     """
-    from ..config import build_scenario, parse_config
-
     cfg = parse_config(payload["config"])
     scenario = build_scenario(cfg)
     vehicle = perturb_vehicle(scenario.vehicle, payload.get("plant", {}))
@@ -118,28 +114,15 @@ def case_scenario(payload: dict):
 
 
 def run_case(payload: dict) -> dict:
-    """Simulate one case and return its metrics (runs in a worker)."""
-    from .. import metrics
-    from ..sim import simulate
-
-    scenario, t0 = case_scenario(payload)
-    res = simulate(scenario)
-    out = metrics.summary(res, t0)
-    out["message"] = res.message
-    return out
+    """Simulate one case and return its outcome: status, t_stop, message and metrics."""
+    return run_batch([payload], case_scenario)[0]
 
 
-def _safe_run(payload: dict) -> dict:
-    """run_case with an unexpected error recorded instead of raised."""
-    try:
-        return run_case(payload)
-    except Exception as exc:  # noqa: BLE001 - a campaign records and goes on
-        return {"status": "error", "message": f"{type(exc).__name__}: {exc}"}
+class Engine(runs.Engine):
+    """The engine of campaign cases: :class:`auvtrack.runs.Engine` building each case with
+    its drawn plant (:func:`case_scenario`).
 
-
-class Engine:
-    """Runs case payloads: as compiled batches on threads of this process
-    (:func:`~auvtrack.sim.simulate_batch`) unless a case needs Python (a policy
+    Compiled batches on threads of this process unless a case needs Python (a policy
     controller), then in this process (1 worker) or local worker processes; or on any
     ``concurrent.futures.Executor``; or in batches on a Dask cluster (``scheduler``: an
     address, ``local:N`` or a ``distributed.Client``). One engine can serve many batches (a
@@ -147,134 +130,14 @@ class Engine:
     """
 
     def __init__(
-        self,
-        workers: int | None = None,
-        executor: Executor | None = None,
-        fn: Callable[[dict], dict] = _safe_run,
-        scheduler=None,
+        self, workers: int | None = None, executor: Executor | None = None, scheduler=None
     ):
-        n = workers if workers is not None else (os.cpu_count() or 1)
-        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-            raise ConfigError(f"workers: expected a positive integer, got {workers!r}")
-        self.workers, self.fn = n, fn
-        self._executor, self._own = executor, executor is None
-        self._client, self._to_close = None, []
-        if scheduler is not None and executor is not None:
-            raise ConfigError("scheduler: give either a scheduler or an executor, not both")
-        if scheduler is not None:
-            from ..engines import connect
-
-            self._client, self._to_close = connect(scheduler)
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    def close(self) -> None:
-        if self._own and self._executor is not None:
-            self._executor.shutdown(cancel_futures=True)
-            self._executor = None
-        for thing in self._to_close:
-            thing.close()
-        self._to_close = []
-
-    def run(self, payloads: list[dict]) -> Iterator[tuple[int, dict]]:
-        """(index, outcome) for each payload, as each finishes."""
-        if self._client is not None:
-            yield from self._run_dask(payloads)
-            return
-        if self._own and self.fn is _safe_run:
-            built = self._build(payloads)
-            if built is not None:
-                yield from self._run_batch(*built)
-                return
-        if self._own and (self.workers == 1 or len(payloads) <= 1):
-            for i, p in enumerate(payloads):
-                yield i, self.fn(p)
-            return
-        if self._executor is None:
-            self._executor = ProcessPoolExecutor(
-                max_workers=self.workers, mp_context=get_context("spawn")
-            )
-        futures = {self._executor.submit(self.fn, p): i for i, p in enumerate(payloads)}
-        try:
-            for fut in as_completed(futures):
-                yield futures[fut], fut.result()
-        finally:
-            for fut in futures:
-                fut.cancel()
-
-    @staticmethod
-    def _build(payloads):
-        """Scenarios of the payloads, or None when one needs the Python loop."""
-        scenarios, t0s, where, failed = [], [], [], {}
-        for i, p in enumerate(payloads):
-            try:
-                sc, t0 = case_scenario(p)
-            except Exception as exc:  # noqa: BLE001 - recorded as the case's outcome
-                failed[i] = {"status": "error", "message": f"{type(exc).__name__}: {exc}"}
-                continue
-            if getattr(sc.controller, "python_step", False):
-                return None
-            scenarios.append(sc)
-            t0s.append(t0)
-            where.append(i)
-        return scenarios, t0s, where, failed
-
-    def _run_dask(self, payloads: list[dict]) -> Iterator[tuple[int, dict]]:
-        """Batches of payloads on the cluster, each run there by :func:`run_payloads`."""
-        from ..engines import dask_map, plan_batches
-
-        assert self._client is not None  # run() comes here only with a client
-        slots = max(1, sum(self._client.nthreads().values()))
-        batches = plan_batches(list(range(len(payloads))), slots)
-        work = [[payloads[i] for i in batch] for batch in batches]
-        for b, outcomes in dask_map(run_payloads, work, self._client):
-            yield from zip(batches[b], outcomes, strict=True)
-
-    def _run_batch(self, scenarios, t0s, where, failed) -> Iterator[tuple[int, dict]]:
-        """One compiled batch on ``workers`` threads; outcomes as each case finishes."""
-        import queue
-        import threading
-
-        from ..sim import simulate_batch
-
-        yield from failed.items()
-        if not scenarios:
-            return
-        done: queue.Queue[tuple[int, dict] | BaseException | None] = queue.Queue()
-
-        def work():
-            try:
-                simulate_batch(
-                    scenarios,
-                    threads=self.workers,
-                    t0=t0s,
-                    on_case=lambda j, row: done.put((where[j], row)),
-                )
-                done.put(None)
-            except BaseException as exc:  # noqa: BLE001 - re-raised in the caller
-                done.put(exc)
-
-        threading.Thread(target=work, daemon=True, name="auvtrack-batch").start()
-        while True:
-            item = done.get()
-            if item is None:
-                return
-            if isinstance(item, BaseException):
-                raise item
-            yield item
+        super().__init__(workers, executor, scheduler=scheduler, build=case_scenario)
 
 
 def run_payloads(payloads: list[dict]) -> list[dict]:
     """The outcome of every payload, in order, run here on one thread (a cluster task)."""
-    out: list = [None] * len(payloads)
-    with Engine(workers=1) as engine:
-        for i, outcome in engine.run(payloads):
-            out[i] = outcome
-    return out
+    return run_batch(payloads, case_scenario)
 
 
 def make_row(case: Case, outcome: dict, spec: CampaignSpec) -> dict:
@@ -341,9 +204,22 @@ class CampaignResult:
     dropped: int = 0
 
     def to_dataframe(self):
-        import pandas as pd
+        """The rows as a pandas DataFrame (pandas must be installed)."""
+        import pandas as pd  # deferred: optional and slow to import
 
         return pd.DataFrame(self.rows)
+
+
+def case_folder(spec: CampaignSpec, out: Path | str) -> CaseFolder:
+    """The folder of a campaign: ``campaign.json`` and ``samples.jsonl`` (no CSV view while
+    it runs; the report writes ``samples.csv``)."""
+    header = row_columns(spec)
+    return CaseFolder(
+        Path(out),
+        lambda path: CaseLog(path, header, name=LOG_NAME, csv=None, key=KEY),
+        DEFINITION_NAME,
+        "campaign",
+    )
 
 
 def run_campaign(
@@ -369,77 +245,72 @@ def run_campaign(
         Threads of the compiled batch (processes for cases that need Python); default all
         CPUs.
     executor : concurrent.futures.Executor, optional
-        Run the cases one by one on it instead.
+        Run batches of cases on it instead.
     scheduler : str or distributed.Client, optional
         Run the cases in batches on a Dask cluster: ``tcp://host:8786``, or ``local:N`` for
         a local cluster of N worker processes (needs ``auvtrack[dask]``).
     resume : bool
-        Keep the finished cases of the same campaign in ``out`` and run the rest.
+        Keep the finished cases of the same campaign in ``out`` and run the rest. The log
+        is repaired first (a torn last line, unreadable lines and duplicate rows dropped,
+        :class:`~auvtrack.io.CaseLog`), and cases that failed for a reason other than their
+        config run again.
     progress : callable, optional
-        Called with (cases finished, cases total).
+        Called with (cases finished, cases total), first with the cases already done.
     engine : Engine, optional
         An engine to reuse (its workers stay up); overrides ``workers``, ``executor`` and
         ``scheduler``.
+
+    Raises
+    ------
+    ConfigError
+        A bad sample, worker count or scheduler, another campaign in ``out`` on resume, or
+        a folder in use; before anything runs.
+    RunInterrupted
+        SIGINT or SIGTERM (a ``KeyboardInterrupt``): the finished cases are recorded.
     """
     cases = build_cases(spec)
     # a bad scheduler or worker count is refused before the folder is touched
     eng = engine or Engine(workers, executor, scheduler=scheduler)
     try:
-        return _run_cases(spec, cases, eng, out, resume, progress)
+        if out is None:
+            rows = _run(spec, cases, eng, None, {}, progress)
+            return CampaignResult(spec=spec, rows=_ordered(cases, rows))
+        folder = case_folder(spec, out)
+        with folder.opened(spec.definition(), resume=resume) as opened:
+            wanted = {_key(c) for c in cases}
+            done = {k: _nan_back(r) for k, r in opened.done.items() if k in wanted}
+            rows = _run(spec, cases, eng, opened.log, done, progress)
+        return CampaignResult(
+            spec=spec,
+            rows=_ordered(cases, rows),
+            out=folder.path,
+            resumed=len(done),
+            dropped=opened.repair.dropped,
+        )
     finally:
         if engine is None:
             eng.close()
 
 
-def _run_cases(spec, cases, eng, out, resume, progress) -> CampaignResult:
-    """run_campaign's body once the engine is up."""
-    done: dict[tuple, dict] = {}
-    log_path = None
-    lock = None
-    resumed = dropped = 0
-    if out is not None:
-        out = Path(out)
-        out.mkdir(parents=True, exist_ok=True)
-        lock = lock_folder(out).__enter__()
-    try:
-        if out is not None:
-            log_path, def_path = out / LOG_NAME, out / DEFINITION_NAME
-            definition = spec.definition()
-            if resume and def_path.exists():
-                old = json.loads(def_path.read_text())
-                if old != definition:
-                    diff = sorted(k for k in definition if old.get(k) != definition[k])
-                    raise ConfigError(
-                        f"--resume: {out} holds a different campaign "
-                        f"({', '.join(diff)} differ from {def_path}); use "
-                        f"another --out or drop --resume"
-                    )
-            if resume:
-                rows, dropped = read_log(log_path, KEY)
-                wanted = {(c.sample, c.controller) for c in cases}
-                done = {
-                    (r["sample"], r["controller"]): _nan_back(r)
-                    for r in rows
-                    if (r["sample"], r["controller"]) in wanted
-                }
-                resumed = len(done)
-            else:
-                log_path.unlink(missing_ok=True)
-            atomic_write(def_path, json.dumps(definition, indent=2))
-        todo = [c for c in cases if (c.sample, c.controller) not in done]
-        rows_by_key = dict(done)
-        if progress is not None:
-            progress(len(rows_by_key), len(cases))
-        for i, outcome in eng.run([c.payload for c in todo]):
-            case = todo[i]
-            row = make_row(case, outcome, spec)
-            if log_path is not None:
-                append_line(log_path, row)
-            rows_by_key[(case.sample, case.controller)] = row
-            if progress is not None:
-                progress(len(rows_by_key), len(cases))
-    finally:
-        if lock is not None:
-            lock.__exit__(None, None, None)
-    ordered = [rows_by_key[(c.sample, c.controller)] for c in cases]
-    return CampaignResult(spec=spec, rows=ordered, out=out, resumed=resumed, dropped=dropped)
+def _key(case: Case) -> tuple:
+    return (case.sample, case.controller)
+
+
+def _ordered(cases: list[Case], rows: dict) -> list[dict]:
+    return [rows[_key(c)] for c in cases]
+
+
+def _run(spec, cases, eng, log, done, progress) -> dict:
+    """The rows of every case by (sample, controller), running those not ``done``."""
+    if progress is not None:
+        progress(len(done), len(cases))
+    return run_cases(
+        cases,
+        eng,
+        key=_key,
+        payload=operator.attrgetter("payload"),
+        row=lambda case, outcome: make_row(case, outcome, spec),
+        log=log,
+        done=done,
+        progress=progress,
+    )
