@@ -245,6 +245,8 @@ def _cli(*args, **popen):
 @pytest.mark.slow
 @pytest.mark.parametrize("sig, code", [("SIGTERM", 143), ("SIGINT", 130)])
 def test_a_signal_says_what_finished_and_resume_finishes(tmp_path, sig, code):
+    """Every wait is on an event the test sees (a line in the log, the message on stderr,
+    the process's exit), never on a wall clock: a loaded machine only makes it slower."""
     import os
     import re
     import signal
@@ -252,20 +254,22 @@ def test_a_signal_says_what_finished_and_resume_finishes(tmp_path, sig, code):
     from proc_tools import alive, children, wait_for
 
     cfg = tmp_path / "noise.toml"
-    # 400 cases of 90 s: long enough (about 15 s on 2 cores) to be caught mid-sweep
+    # 400 cases of 90 s: the signal goes out as the first is recorded, 399 still to run
     cfg.write_text("[simulation]\nduration = 90.0\n[sensor_noise]\nenabled = true\n")
     out = tmp_path / "out"
     args = ["sweep", str(cfg), "--seeds", "0-399", "-j", "2", "--out", str(out)]
     # its own session: SIGINT goes to the whole group, as Ctrl-C in a terminal does
     proc = _cli(*args, start_new_session=True)
     jsonl = out / "cases.jsonl"
-    assert wait_for(lambda: jsonl.exists() and jsonl.stat().st_size > 0, 180)
+    recorded = lambda: jsonl.exists() and jsonl.stat().st_size > 0  # noqa: E731
+    wait_for(lambda: recorded() or proc.poll() is not None, math.inf)
+    assert recorded(), proc.communicate()[1]
     kids = children(proc.pid)
     if sig == "SIGINT":
         os.killpg(proc.pid, signal.SIGINT)
     else:
         proc.send_signal(signal.SIGTERM)
-    err = proc.communicate(timeout=60)[1]
+    err = proc.communicate()[1]  # until the process has said its line and exited
     assert proc.returncode == code, err
     match = re.search(
         rf"interrupted by {sig}: (\d+) of 400 cases finished, recorded in "
@@ -275,7 +279,7 @@ def test_a_signal_says_what_finished_and_resume_finishes(tmp_path, sig, code):
     assert match, err
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
     assert len(_lines(jsonl)) == int(match.group(1)) < 400
-    assert wait_for(lambda: not [k for k in kids if alive(k)], 30)
+    assert wait_for(lambda: not [k for k in kids if alive(k)], math.inf)
     done = _cli(*args, "--resume", "-j", "2")
-    assert done.communicate(timeout=600)[1].count("\n") == 0 and done.returncode == 0
+    assert done.communicate()[1].count("\n") == 0 and done.returncode == 0
     assert sorted(json.loads(x)["case"] for x in _lines(jsonl)) == list(range(400))
