@@ -186,3 +186,55 @@ def test_a_policy_competes_in_a_campaign():
     pd_rows = [r for r in res.rows if r["controller"] == "pd"]
     assert [r["status"] for r in pd_rows] == ["ok", "ok"]
     assert pd_rows[0]["iae_x"] != pd_rows[1]["iae_x"]  # each sample's own plant
+
+
+def test_a_folder_of_the_previous_campaign_resumes_and_errors_run_again(tmp_path):
+    """campaign.json as the previous version wrote it (no final newline) still resumes; a
+    row that failed for a reason other than its config runs again, as in a sweep."""
+    spec = parse_campaign(small(samples=2))
+    full = run_campaign(spec, tmp_path, workers=1)
+    (tmp_path / "campaign.json").write_text(json.dumps(spec.definition(), indent=2))
+    log = tmp_path / "samples.jsonl"
+    rows = _key(json.loads(x) for x in log.read_text().splitlines())
+    rows[0, "backstepping"].update(status="error", message="FileNotFoundError: cache gone")
+    rows[1, "pid"].update(status="error", message="ConfigError: a config that cannot run")
+    log.write_text("".join(json.dumps(r) + "\n" for r in rows.values()))
+    seen = []
+    again = run_campaign(
+        spec, tmp_path, workers=1, resume=True, progress=lambda k, n: seen.append(k)
+    )
+    assert seen == [3, 4] and again.resumed == 3 and again.dropped == 0
+    assert again.rows[1] == full.rows[1]  # (0, backstepping) ran again: the same numbers
+    assert again.rows[2]["status"] == "error"  # (1, pid) is final: kept, not run again
+    recorded = [json.loads(x) for x in log.read_text().splitlines()]
+    assert len(recorded) == 4 and recorded[-1]["controller"] == "backstepping"
+    assert _key(recorded)[0, "backstepping"]["status"] == "ok"
+
+
+def test_a_campaign_on_an_executor_gives_the_local_rows():
+    from concurrent.futures import ThreadPoolExecutor
+
+    spec = parse_campaign(small(samples=2))
+    local = run_campaign(spec, workers=1)
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        other = run_campaign(spec, executor=pool, workers=2)
+    assert json.dumps(other.rows) == json.dumps(local.rows)
+
+
+@pytest.mark.slow
+def test_python_step_cases_on_worker_processes_give_the_rows_of_one():
+    """A policy holds the GIL: with workers=2 its cases run on processes, same numbers."""
+    spec = parse_campaign(
+        {
+            **small(samples=2, controllers=("pid", "pd")),
+            "campaign": {
+                "controllers": ["pid", "pd"],
+                "samples": 2,
+                "options": {"pd": {"kind": "policy"}},
+            },
+        }
+    )
+    one = run_campaign(spec, workers=1)
+    two = run_campaign(spec, workers=2)
+    assert json.dumps(two.rows) == json.dumps(one.rows)
+    assert [r["status"] for r in two.rows] == ["ok"] * 4

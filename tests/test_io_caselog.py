@@ -68,3 +68,25 @@ def test_clear_and_a_missing_log(tmp_path):
     log.append([_row(0)])
     log.clear()
     assert not log.jsonl.exists() and not log.csv.exists()
+
+
+def test_a_log_keyed_by_two_columns_without_a_csv_view(tmp_path):
+    """A campaign's samples.jsonl: cases named by (sample, controller), no CSV while it runs."""
+    log = CaseLog(tmp_path, [], name="samples.jsonl", csv=None, key=("sample", "controller"))
+
+    def row(sample, controller, status="ok"):
+        return {"sample": sample, "controller": controller, "status": status, "iae_x": 0.5}
+
+    log.append([row(0, "pid"), row(0, "smc", "error"), row(1, "pid")])
+    log.append([row(0, "smc")])  # the retried case, recorded again
+    with log.jsonl.open("ab") as fh:
+        fh.write(b'{"sample": 7}\n{"controller": "pid", "sample": [1]}\n{"sample": 2, "con')
+    rows, repair = log.load()
+    assert list(rows) == [(0, "pid"), (1, "pid"), (0, "smc")]
+    assert rows[(0, "smc")]["status"] == "ok"
+    assert repair.torn_line and repair.bad_lines == [5, 6] and repair.duplicates == 1
+    assert repair.dropped == 4
+    assert log.jsonl.name == "samples.jsonl" and not (tmp_path / "cases.csv").exists()
+    assert len(log.jsonl.read_text().splitlines()) == 3  # rewritten clean
+    log.clear()
+    assert not log.jsonl.exists()

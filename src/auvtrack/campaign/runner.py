@@ -21,11 +21,11 @@ from concurrent.futures import Executor
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .. import runs
 from .._validation import ConfigError
 from ..config import build_scenario, build_vehicle, parse_config
 from ..io import CaseLog
 from ..runs import METRIC_COLUMNS, CaseFolder, run_batch, run_cases
+from ..runs import Engine as RunEngine
 from .draws import EVALUATION, draw_sample
 from .spec import CampaignSpec, failure_of
 from .uncertainty import apply_draw, perturb_vehicle
@@ -118,7 +118,7 @@ def run_case(payload: dict) -> dict:
     return run_batch([payload], case_scenario)[0]
 
 
-class Engine(runs.Engine):
+class Engine(RunEngine):
     """The engine of campaign cases: :class:`auvtrack.runs.Engine` building each case with
     its drawn plant (:func:`case_scenario`).
 

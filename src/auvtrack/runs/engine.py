@@ -35,7 +35,7 @@ import threading
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Executor, as_completed
 from concurrent.futures.process import BrokenProcessPool
-from typing import Any
+from typing import Any, Self
 
 from .._validation import ConfigError
 from .._workers import process_pool, stop_pool
@@ -59,7 +59,8 @@ Build = Callable[[dict], tuple[Any, float]]
 def config_scenario(payload: dict) -> tuple[Any, float]:
     """(Scenario, metrics t0) of a payload's ``"config"``: the build of a sweep's cases."""
     cfg = parse_config(payload["config"])
-    return build_scenario(cfg), cfg.metrics.t0
+    # parse_config has resolved t0 (None in a table means "the paper's rule")
+    return build_scenario(cfg), cfg.metrics.t0  # type: ignore[return-value]
 
 
 def _python_step(scenario) -> bool:
@@ -197,7 +198,7 @@ class Engine:
         if scheduler is not None:
             self._client, self._to_close = cluster.connect(scheduler)
 
-    def __enter__(self) -> Engine:
+    def __enter__(self) -> Self:
         return self
 
     def __exit__(self, *exc) -> None:
