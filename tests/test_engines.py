@@ -45,6 +45,26 @@ def test_a_case_that_does_not_build_is_an_error_row_and_the_others_run():
     assert "controller.kind" in out[1]["message"]
 
 
+def test_the_engine_functions_of_a_sweep_report_every_case_with_the_batch_rows():
+    """auvtrack.engines is a face of auvtrack.runs: threads and an Executor, same rows."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from auvtrack.engines import run_executor, run_local
+    from auvtrack.sweep import expand
+
+    cases = expand({**BASE, "simulation": {"duration": 1.5}}, GRID, seeds=[0, 1])
+    want = run_configs([c.config for c in cases])
+    local, pool_rows = {}, {}
+    run_local(cases, threads=2, on_result=lambda c, o: local.__setitem__(c.case_id, o))
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        run_executor(
+            cases, pool, slots=2, on_result=lambda c, o: pool_rows.__setitem__(c.case_id, o)
+        )
+    _same_rows([local[c.case_id] for c in cases], want)
+    _same_rows([pool_rows[c.case_id] for c in cases], want)
+    assert len({o["iae_x"] for o in want}) == 4
+
+
 def test_batches_are_small_and_cover_every_case():
     cases = list(range(103))
     for slots in (1, 2, 64):
