@@ -59,10 +59,6 @@ NOT_AT_IMPORT = (
 KNOWN_FOREIGN = {
     # files of other engineers of this session, still to be fixed by them: the lead deletes a
     # line after merging its owner's branch (a line whose file no longer breaks a rule fails)
-    "auvtrack/campaign/runner.py": "stack",
-    "auvtrack/campaign/tune.py": "stack",
-    "auvtrack/engines.py": "stack",
-    "auvtrack/sweep.py": "stack",
     "auvtrack/controllers/policy.py": "prepare",
     "auvtrack/environment/kernel.py": "prepare",
     "auvtrack/envs/__init__.py": "prepare",
