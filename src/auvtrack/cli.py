@@ -26,20 +26,38 @@ from typing import TYPE_CHECKING, Any
 import typer
 from rich.console import Console
 from rich.markup import escape
-from rich.table import Table
 
-from . import sim as _sim  # _sim.simulate looked up per run: a caller may replace it
-from ._validation import ConfigError
 from ._version import __version__
 from ._workers import Interrupted, terminate_on_signals
-from .conditions import UNCHECKABLE, all_pass
-from .io import FolderLock, write_csv
-from .metrics import iae
-from .sim.simulate import check_run_size
 
 if TYPE_CHECKING:
     from rich.console import JustifyMethod
     from rich.progress import Progress, TaskID
+    from rich.table import Table
+
+# `auvtrack --help` answers from typer, rich and this file alone (issue 20 item 3): every
+# module of the package that imports numpy, numba, scipy or pydantic is imported inside the
+# command that needs it, with a `# deferred:` comment.
+
+
+def _config_error() -> type[Exception]:
+    """:class:`auvtrack.ConfigError`, imported when a command raises or catches it."""
+    from ._validation import ConfigError  # deferred: numpy, not for --help
+
+    return ConfigError
+
+
+def _bad_input(message: str) -> Exception:
+    """A :class:`auvtrack.ConfigError` to raise: bad input, one line on stderr, exit 2."""
+    return _config_error()(message)
+
+
+def _table(*args, **kwargs) -> Table:
+    """A rich Table (rich.table is imported by a command that prints one)."""
+    from rich.table import Table  # deferred: a table only in a command's output
+
+    return Table(*args, **kwargs)
+
 
 __all__ = ["app", "main"]
 
@@ -116,9 +134,9 @@ def _load(config: Path | None):
 def _out_path(text: str, field: str = "--out") -> Path:
     """The --out text as a path; an empty one is refused (it would mean the current folder)."""
     if not text.strip():
-        raise ConfigError(f"{field}: empty path; give a folder, e.g. {field} results/run")
+        raise _bad_input(f"{field}: empty path; give a folder, e.g. {field} results/run")
     if "\0" in text:
-        raise ConfigError(f"{field}: the path contains a NUL character")
+        raise _bad_input(f"{field}: the path contains a NUL character")
     return Path(text)
 
 
@@ -131,17 +149,19 @@ def _prepare_out(text: str, what: str, *, lock: bool = True) -> tuple[Path, obje
     out = _out_path(text)
     try:
         if out.exists() and not out.is_dir():
-            raise ConfigError(f"--out: {out} exists and is not a directory")
+            raise _bad_input(f"--out: {out} exists and is not a directory")
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise ConfigError(f"--out: cannot create {out} ({exc.strerror})") from None
+        raise _bad_input(f"--out: cannot create {out} ({exc.strerror})") from None
     try:  # os.access says yes to root and on special file systems: try for real
         with tempfile.TemporaryFile(dir=out):
             pass
     except OSError as exc:
-        raise ConfigError(f"--out: cannot write into {out} ({exc.strerror})") from None
+        raise _bad_input(f"--out: cannot write into {out} ({exc.strerror})") from None
     if not lock:
         return out, None
+    from .io import FolderLock  # deferred: numpy, not for --help
+
     return out, FolderLock(out, field="--out", what=what).acquire()
 
 
@@ -201,9 +221,11 @@ class _DelayedProgress:
 
 
 def _iae_or_none(res, t0):
+    from .metrics import iae  # deferred: numpy, not for --help
+
     try:
         return iae(res, t0)
-    except ConfigError:
+    except _config_error():
         return None
 
 
@@ -269,6 +291,7 @@ def run(
     writes its results, prints why and exits with status 1. Every file is
     replaced atomically, and --out is locked while the command runs.
     """
+    from . import sim as _sim  # deferred: numba, not for --help
     from .config import build_scenario  # deferred: pydantic, not for --help
     from .run_folder import write_run  # deferred: config and plots (matplotlib), not for --help
 
@@ -283,6 +306,7 @@ def run(
 
     bar = _DelayedProgress(f"simulating {escape(sim.name)}")
     try:
+        # looked up per run, not bound at import: a caller may replace auvtrack.sim.simulate
         res = _sim.simulate(
             scenario, progress=bar, chunk_seconds=max(sim.duration / 100.0, sim.time_step)
         )
@@ -300,7 +324,7 @@ def run(
         written = write_run(res, folder, config=cfg, figures=False)
         exit_code = 1
 
-    table = Table(title="IAE, eq. (48)", title_justify="left")
+    table = _table(title="IAE, eq. (48)", title_justify="left")
     table.add_column("channel")
     table.add_column(f"t0 = {t0:g} s", justify="right")
     table.add_column("t0 = 0 s", justify="right")
@@ -345,11 +369,12 @@ def check(
     rho = ||M^-1||_F of the vehicle's nominal inertia; K_chi > 5/2 I; l_a >= l_c^2.
     Exits 0 when every condition holds, 1 otherwise.
     """
+    from .conditions import UNCHECKABLE, all_pass  # deferred: numpy, not for --help
     from .config import check_conditions  # deferred: pydantic, not for --help
 
     cfg = _load(config)
     rows = check_conditions(cfg)
-    table = Table(title=f"Design conditions: {escape(cfg.simulation.name)}", title_justify="left")
+    table = _table(title=f"Design conditions: {escape(cfg.simulation.name)}", title_justify="left")
     columns: tuple[tuple[str, JustifyMethod], ...] = (
         ("condition", "left"),
         ("source", "left"),
@@ -415,8 +440,9 @@ def reproduce(
 ):
     """Run the paper's experiment (Section 4) and write Tables 1 and 2, the figures and a report."""
     if not math.isfinite(duration) or duration <= 0:
-        raise ConfigError(f"--duration: must be a positive number of seconds, got {duration}")
+        raise _bad_input(f"--duration: must be a positive number of seconds, got {duration}")
     from .experiments.paper import PAPER_TIME_STEP  # deferred: matplotlib, not for --help
+    from .sim.simulate import check_run_size  # deferred: numba, not for --help
 
     check_run_size(duration, PAPER_TIME_STEP, field="--duration")  # before the first of 30 runs
     folder, _lock = _prepare_out(out, "auvtrack reproduce")
@@ -498,6 +524,7 @@ def sweep(
     finished and exits 130 / 143; the same command with --resume finishes it.
     """
     from .config import read_toml  # deferred: pydantic, not for --help
+    from .io import write_csv  # deferred: numpy, not for --help
     from .sweep import (  # deferred: the engines of many runs, not for --help
         METRIC_COLUMNS,
         SweepAborted,
@@ -513,7 +540,7 @@ def sweep(
             stdout.print(line, markup=False, soft_wrap=True)
         raise typer.Exit(0)
     if metric not in METRIC_COLUMNS:
-        raise ConfigError(f"--metric: expected one of {', '.join(METRIC_COLUMNS)}, got {metric!r}")
+        raise _bad_input(f"--metric: expected one of {', '.join(METRIC_COLUMNS)}, got {metric!r}")
     base = {} if config is None else read_toml(config)
     grid = grid_from_sets(set_)
     seed_list = parse_seeds(seeds)
@@ -557,7 +584,7 @@ def sweep(
         bar.close()
     summary = result.aggregate(metric)
     write_csv(folder / "summary.csv", summary)
-    table = Table(title=f"{metric} over {len(seed_list)} seed(s) per grid point")
+    table = _table(title=f"{metric} over {len(seed_list)} seed(s) per grid point")
     for col in summary[0]:
         table.add_column(col, justify="right")
     for row in summary:
@@ -598,7 +625,7 @@ class _CaseProgress:
 
 
 def _print_rich_table(title: str, header: list, rows: list) -> None:
-    table = Table(title=title, title_justify="left")
+    table = _table(title=title, title_justify="left")
     for i, col in enumerate(header):
         table.add_column(col, justify="left" if i == 0 else "right")
     for row in rows:
@@ -752,7 +779,7 @@ def tune(
 
     data = read_toml(config)
     if all_ == (controller is not None):
-        raise ConfigError("tune: give exactly one of --controller NAME or --all")
+        raise _bad_input("tune: give exactly one of --controller NAME or --all")
     # no folder lock: several processes (or machines) may add trials to one study.db
     folder, _ = _prepare_out(out, "auvtrack tune", lock=False)
     start = time.perf_counter()
@@ -798,7 +825,7 @@ def main(argv: list[str] | None = None) -> int:
         with terminate_on_signals():  # SIGTERM unwinds like Ctrl-C: temporary files removed
             rv = app(args=argv, prog_name="auvtrack", standalone_mode=False)
         code = rv if isinstance(rv, int) else 0
-    except ConfigError as exc:
+    except _config_error() as exc:
         stderr.print(f"auvtrack: error: {exc}", markup=False, soft_wrap=True)
         code = 2
     except _cli_error_types() as exc:
