@@ -172,11 +172,16 @@ def test_check_example_file(capsys):
 def test_run_writes_everything(capsys, tmp_path):
     cfg = _toml(tmp_path, "[simulation]\nduration = 2.0\n\n[metrics]\nt0 = 1.0\n")
     out_dir = tmp_path / "out"
-    code, out, err = _run(capsys, "run", cfg, "--out", str(out_dir))
+    code, out, err = _run(capsys, "run", cfg, "--out", str(out_dir), "--save", "npz,mat")
     assert code == 0, err
     for name in ("metrics.json", "metrics.csv", "timeseries.npz", "timeseries.mat", "config.toml"):
         assert (out_dir / name).is_file(), name
-    assert list(out_dir.glob("*.png")), "no figures"
+    n_png = len(list(out_dir.glob("*.png")))
+    assert n_png, "no figures"
+    assert (
+        f"wrote {5 + n_png} files to {out_dir}: metrics.json, metrics.csv, config.toml, "
+        f"timeseries.npz, timeseries.mat, {n_png} figures (PNG)"
+    ) in out
 
     n = 2001  # 2 s at 1 ms, both ends
     with np.load(out_dir / "timeseries.npz") as z:
@@ -192,6 +197,7 @@ def test_run_writes_everything(capsys, tmp_path):
 
     metrics = json.loads((out_dir / "metrics.json").read_text())
     assert metrics["status"] == "ok" and metrics["t0"] == 1.0
+    assert metrics["saved"] == "npz,mat"
     assert metrics["iae_x"] > 0 and metrics["iae0_x"] > metrics["iae_x"]
     with (out_dir / "metrics.csv").open() as fh:
         rows = list(csv.DictReader(fh))
@@ -216,6 +222,32 @@ def test_run_no_figures_and_diverged(capsys, tmp_path):
     metrics = json.loads((out_dir / "metrics.json").read_text())
     assert metrics["status"] == "diverged"
     assert (out_dir / "timeseries.npz").is_file() and (out_dir / "config.toml").is_file()
+    assert not (out_dir / "timeseries.mat").exists()  # npz only, unless --save says more
+    assert metrics["saved"] == "npz"
+    assert f"wrote 4 files to {out_dir}: metrics.json, metrics.csv, config.toml, " in out
+
+
+@pytest.mark.parametrize(
+    ("save", "message"),
+    [
+        ("npz,xlsx", "--save: unknown format 'xlsx'; expected a comma-separated list of npz"),
+        (",", "--save: empty; give one or more of npz, mat, parquet, csv"),
+    ],
+)
+def test_run_refuses_an_unknown_save_format_before_running(capsys, tmp_path, save, message):
+    code, out, err = _run(capsys, "run", "--out", str(tmp_path / "o"), "--save", save)
+    assert code == 2
+    assert message in err and "Traceback" not in out + err
+    assert not (tmp_path / "o").exists()  # refused before the folder or the run
+
+
+def test_run_parquet_without_pyarrow_names_the_install(capsys, tmp_path, monkeypatch):
+    monkeypatch.setitem(sys.modules, "pyarrow", None)  # import pyarrow raises ImportError
+    code, _, err = _run(capsys, "run", "--out", str(tmp_path / "o"), "--save", "npz,parquet")
+    assert code == 2
+    assert "--save: parquet needs pyarrow, which is not installed" in err
+    assert "pip install 'auvtrack[campaign]'" in err
+    assert not (tmp_path / "o").exists()
 
 
 def test_run_figures_through_plots(capsys, tmp_path, monkeypatch):
@@ -235,7 +267,7 @@ def test_run_figures_through_plots(capsys, tmp_path, monkeypatch):
     code, out, _ = _run(capsys, "run", cfg, "--out", str(tmp_path / "o"))
     assert code == 0
     assert calls == [("ok", tmp_path / "o")]
-    assert "wrote 6 files" in out
+    assert "wrote 5 files" in out and "timeseries.npz, 1 figure (PNG)" in out
 
 
 def test_default_config_used_without_file(monkeypatch, tmp_path, capsys):

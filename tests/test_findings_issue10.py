@@ -113,7 +113,9 @@ def test_2_two_runs_into_one_folder_one_refuses_and_the_files_stay_readable(tmp_
 
     cfg = _toml(tmp_path, "[simulation]\nduration = 3.0\n")
     out = str(tmp_path / "out")
-    first = _cli("run", cfg, "--out", out, "--no-figures", stdout=subprocess.PIPE)
+    first = _cli(
+        "run", cfg, "--out", out, "--no-figures", "--save", "npz,mat", stdout=subprocess.PIPE
+    )
     try:
         assert first.stdout.readline()  # its first line: --out prepared, run starting
         first.send_signal(signal.SIGSTOP)  # hold it there, folder in use

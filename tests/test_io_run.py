@@ -11,7 +11,7 @@ import scipy.io
 import auvtrack
 from auvtrack.config import load_config, parse_config
 from auvtrack.io import FolderInUse
-from auvtrack.run_folder import write_run
+from auvtrack.run_folder import parse_save, write_run
 
 RAW = {"simulation": {"duration": 1.0}, "metrics": {"t0": 0.5}}
 
@@ -24,7 +24,7 @@ def run():
 
 def test_every_file_of_a_run(tmp_path, run):
     cfg, res = run
-    written = write_run(res, tmp_path, config=cfg, figures=False)
+    written = write_run(res, tmp_path, config=cfg, figures=False, save=("npz", "mat"))
     assert sorted(p.name for p in written) == [
         "config.toml",
         "metrics.csv",
@@ -60,3 +60,81 @@ def test_a_folder_in_use_is_refused_before_anything_is_written(tmp_path, run, ho
     with pytest.raises(FolderInUse, match="in use by another auvtrack process"):
         write_run(res, tmp_path, figures=False)
     assert not (tmp_path / "metrics.json").exists()
+
+
+def test_the_default_is_npz_only_and_the_summary_says_what_was_saved(tmp_path, run):
+    cfg, res = run
+    names = sorted(p.name for p in write_run(res, tmp_path, config=cfg, figures=False))
+    assert names == ["config.toml", "metrics.csv", "metrics.json", "timeseries.npz"]
+    assert json.loads((tmp_path / "metrics.json").read_text())["saved"] == "npz"
+    with (tmp_path / "metrics.csv").open() as fh:
+        (row,) = csv.DictReader(fh)
+    assert row["saved"] == "npz"
+
+
+def test_every_format_reads_back_exactly(tmp_path, run):
+    pq = pytest.importorskip("pyarrow.parquet")
+    _, res = run
+    written = write_run(res, tmp_path, figures=False, save="csv, parquet,npz,mat,csv")
+    assert [p.name for p in written][2:] == [
+        "timeseries.csv",
+        "timeseries.parquet",
+        "timeseries.npz",
+        "timeseries.mat",
+    ]
+    assert json.loads((tmp_path / "metrics.json").read_text())["saved"] == "csv,parquet,npz,mat"
+    columns = res.columns()
+    table = pq.read_table(tmp_path / "timeseries.parquet")
+    assert table.column_names == list(columns)
+    np.testing.assert_array_equal(table.column("eta_y").to_numpy(), columns["eta_y"])
+    assert json.loads(table.schema.metadata[b"units"])["tau_N"] == "N m"
+    with (tmp_path / "timeseries.csv").open() as fh:
+        header = fh.readline().strip().split(",")
+    assert header == list(columns)
+    body = np.loadtxt(tmp_path / "timeseries.csv", delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(body[:, header.index("tau_cmd_Y")], columns["tau_cmd_Y"])
+    mat = scipy.io.loadmat(tmp_path / "timeseries.mat")
+    np.testing.assert_array_equal(mat["eta_d"], res.eta_d)
+    assert str(mat["status"][0]) == res.status
+
+
+def test_npz_deflates_only_where_it_pays(tmp_path):
+    import zipfile
+
+    from auvtrack.run_folder import _deflate_pays
+
+    rng = np.random.default_rng(0)
+    assert _deflate_pays(np.zeros((90_001, 3)))  # a constant channel: deflated
+    assert _deflate_pays(np.linspace(0.0, 90.0, 90_001))  # the time axis
+    assert not _deflate_pays(rng.standard_normal((90_001, 3)))  # noise: stored
+    res = auvtrack.simulate(auvtrack.scenarios.paper(controller="pid", duration=5.0))
+    (path,) = [p for p in write_run(res, tmp_path, figures=False) if p.suffix == ".npz"]
+    with zipfile.ZipFile(path) as zf:
+        kinds = {i.filename: i.compress_type for i in zf.infolist()}
+    assert kinds["t.npy"] == zipfile.ZIP_DEFLATED
+    assert kinds["eta.npy"] == zipfile.ZIP_STORED
+    back = auvtrack.Result.load_npz(path)
+    for name in ("t", "eta", "nu", "tau", "tau_cmd", "eta_d"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(res, name))
+    assert list(back.diagnostics) == list(res.diagnostics)
+    assert back.meta() == res.meta()
+
+
+@pytest.mark.parametrize(
+    ("save", "message"),
+    [
+        ("xlsx", "save: unknown format 'xlsx'"),
+        (["npz", "hdf5"], "save: unknown format 'hdf5'"),
+        ((), "save: empty"),
+        (" , ", "save: empty"),
+    ],
+)
+def test_a_bad_format_is_refused_before_anything_is_written(tmp_path, run, save, message):
+    _, res = run
+    with pytest.raises(auvtrack.ConfigError, match=message):
+        write_run(res, tmp_path / "o", figures=False, save=save)
+    assert not (tmp_path / "o").exists()
+
+
+def test_parse_save_reads_a_list_as_written():
+    assert parse_save("NPZ, .mat,npz,") == ("npz", "mat")

@@ -278,8 +278,16 @@ def run(
     ),
     out: str = _out_option(
         "results/run",
-        "Output folder (created): metrics.json, metrics.csv, "
-        "timeseries.npz, timeseries.mat, config.toml and figures.",
+        "Output folder (created): metrics.json, metrics.csv, config.toml, "
+        "the time series (--save) and figures.",
+    ),
+    save: str = typer.Option(
+        "npz",
+        "--save",
+        metavar="npz,mat,parquet,csv",
+        help="Formats of the time series, comma-separated, each written as "
+        "timeseries.FORMAT: npz (numpy; read back by auvtrack.Result.load_npz), mat "
+        "(MATLAB v5), parquet (needs pyarrow: pip install 'auvtrack[campaign]'), csv.",
     ),
     figures: bool = typer.Option(
         True, "--figures/--no-figures", help="Write the PNG figures (auvtrack.plots.run_figures)."
@@ -293,8 +301,9 @@ def run(
     """
     from . import sim as _sim  # deferred: numba, not for --help
     from .config import build_scenario  # deferred: pydantic, not for --help
-    from .run_folder import write_run  # deferred: config and plots (matplotlib), not for --help
+    from .run_folder import parse_save, write_run  # deferred: config and plots (matplotlib)
 
+    formats = parse_save(save, field="--save")  # a missing pyarrow is said before the run
     cfg = _load(config)
     scenario = build_scenario(cfg)
     folder, _lock = _prepare_out(out, "auvtrack run")
@@ -316,12 +325,12 @@ def run(
     t0 = cfg.metrics.t0
     exit_code = 0
     try:
-        written = write_run(res, folder, config=cfg, figures=figures)
+        written = write_run(res, folder, config=cfg, figures=figures, save=formats)
     except ImportError as exc:  # auvtrack.plots missing: everything but the figures
         stderr.print(
             f"auvtrack: figures skipped: auvtrack.plots is not available ({exc})", markup=False
         )
-        written = write_run(res, folder, config=cfg, figures=False)
+        written = write_run(res, folder, config=cfg, figures=False, save=formats)
         exit_code = 1
 
     table = _table(title="IAE, eq. (48)", title_justify="left")
@@ -341,12 +350,21 @@ def run(
             markup=False,
             soft_wrap=True,
         )
-    stdout.print(f"wrote {len(written)} files to {folder}")
+    stdout.print(_written_line(written, folder), markup=False, soft_wrap=True)
     if res.status != "ok":
         stderr.print(f"[bold red]diverged[/]: {res.message}", soft_wrap=True)
         raise typer.Exit(1)
     stdout.print(f"status: [green]{res.status}[/] (t = {res.t_stop:g} s)")
     raise typer.Exit(exit_code)
+
+
+def _written_line(written: list[Path], folder: Path) -> str:
+    """``wrote N files to DIR: metrics.json, ..., timeseries.npz, and 10 figures (PNG)``."""
+    pngs = [p for p in written if p.suffix == ".png"]
+    names = [p.name for p in written if p.suffix != ".png"]
+    if pngs:
+        names.append(f"{len(pngs)} figure{'s' if len(pngs) != 1 else ''} (PNG)")
+    return f"wrote {len(written)} files to {folder}: {', '.join(names)}"
 
 
 def _fmt_side(values: list[float]) -> str:
