@@ -358,3 +358,54 @@ def test_bad_disturbance_csv_exit_2_names_file_and_line(capsys, tmp_path):
     assert code == 2 and "d.csv, line 4: t = 40 does not increase" in err
     assert len(err.strip().splitlines()) == 1
     assert not (tmp_path / "out").exists()
+
+
+# --- every help text is printed as written (issue 17 §2) -----------------------------------
+
+_BOX = str.maketrans({c: " " for c in "│╭╮╰╯─"})
+
+
+def _flat(text: str) -> str:
+    """Text without the help panels' box drawing, whitespace collapsed."""
+    return " ".join(text.translate(_BOX).split())
+
+
+def _help_texts():
+    """(command path, one help text of the source) for the app, each command and option."""
+    import inspect
+
+    import typer.main
+
+    from auvtrack.cli import app
+
+    group = typer.main.get_command(app)
+    yield [], inspect.cleandoc(group.help or "")
+    for name, cmd in group.commands.items():
+        yield [], inspect.cleandoc(cmd.help or "").split("\n\n")[0]  # the list of commands
+        for paragraph in inspect.cleandoc(cmd.help or "").split("\n\n"):
+            yield [name], paragraph
+        for param in cmd.params:
+            if getattr(param, "help", None):
+                yield [name], param.help
+
+
+@pytest.mark.parametrize("columns", ["80", "200"])
+def test_every_help_text_is_printed_as_written(capsys, monkeypatch, columns):
+    monkeypatch.setenv("COLUMNS", columns)
+    monkeypatch.setenv("TERMINAL_WIDTH", columns)
+    printed: dict[tuple, str] = {}
+    texts = list(_help_texts())
+    assert len(texts) > 40  # every command's docstring paragraphs and options
+    for path, text in texts:
+        key = tuple(path)
+        if key not in printed:
+            code, out, _ = _run(capsys, *path, "--help")
+            assert code == 0
+            printed[key] = _flat(out)
+        assert _flat(text) in printed[key], (path, text)
+    # the words rich markup used to eat, and the usage line's single brackets
+    assert "a run config plus [campaign] and [uncertainty]" in printed["campaign",]
+    assert 'pip install "auvtrack[dask]"' in printed["sweep",]
+    assert "An optional [tune] table" in printed["tune",]
+    assert "Usage: auvtrack sweep [OPTIONS] [CONFIG.toml]" in printed["sweep",]
+    assert "[[" not in " ".join(printed.values())

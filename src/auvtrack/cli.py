@@ -99,7 +99,7 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
-    rich_markup_mode="rich",
+    rich_markup_mode=None,  # help texts print as written: "[campaign]" is a TOML table, not markup
 )
 
 stdout = Console(highlight=False)
@@ -489,7 +489,9 @@ def reproduce(
 
 @app.command()
 def sweep(
-    config: Path | None = typer.Argument(None, metavar="[CONFIG.toml]", help=CONFIG_HELP),
+    config: Path | None = typer.Argument(
+        None, help=CONFIG_HELP, show_default=False, metavar="CONFIG.toml"
+    ),
     set_: list[str] = typer.Option(
         [],
         "--set",
@@ -835,6 +837,15 @@ def tune(
         f"{folder} (best.toml runs with auvtrack run / campaign)",
         markup=False,
     )
+
+
+# click cuts a command's line in the list of commands to the terminal's width ("write one...");
+# a short help given in full is wrapped instead: the first paragraph of each docstring
+for _info in app.registered_commands:
+    if _info.short_help is None and _info.callback is not None:
+        _info.short_help = " ".join(
+            inspect.cleandoc(_info.callback.__doc__ or "").split("\n\n")[0].split()
+        )
 
 
 def main(argv: list[str] | None = None) -> int:
