@@ -409,3 +409,49 @@ def test_every_help_text_is_printed_as_written(capsys, monkeypatch, columns):
     assert "An optional [tune] table" in printed["tune",]
     assert "Usage: auvtrack sweep [OPTIONS] [CONFIG.toml]" in printed["sweep",]
     assert "[[" not in " ".join(printed.values())
+
+
+# --- reproduce: the counts it prints match what it did (issue 17 §2) -----------------------
+
+
+def test_reproduce_counts_match_the_runs_and_the_files(capsys, tmp_path, monkeypatch):
+    import dataclasses
+    import functools
+
+    from rich.progress import Progress
+
+    import auvtrack.experiments as experiments
+    from auvtrack.experiments import RUNS, paper
+
+    small = [s for s in RUNS if s.name in ("proposed", "pid")]
+    assert len(small) == 2
+    extra = dataclasses.replace(small[0], name="proposed-extra")
+    bars = []
+
+    def progress(enabled, total):  # the real bar's counting, not drawn
+        bars.append(Progress(disable=True))
+        return bars[-1]
+
+    real_analyse = paper.reading.analyse
+
+    def analyse(records, kept, *, runs, run_extra, out):  # the closer reading asks one run more
+        records[extra.name], _ = run_extra(extra)
+        return real_analyse(records, kept, runs=runs, run_extra=None, out=out)
+
+    monkeypatch.setattr(paper, "_progress", progress)
+    monkeypatch.setattr(paper.reading, "analyse", analyse)
+    monkeypatch.setattr(experiments, "reproduce", functools.partial(paper.reproduce, runs=small))
+    monkeypatch.setenv("COLUMNS", "200")
+    out_dir = tmp_path / "r"
+    code, out, err = _run(capsys, "reproduce", "--out", str(out_dir), "--duration", "11.5")
+    assert code == 0, err
+    (task,) = bars[0].tasks
+    assert task.completed == task.total == 3  # the bar ends where the report's count is
+    assert "All 3 runs finished without diverging." in out
+    on_disk = [p for p in out_dir.rglob("*") if p.is_file() and p.name != ".auvtrack.lock"]
+    records = sorted(p.name for p in (out_dir / "runs").iterdir())
+    assert records == ["pid.json", "proposed-extra.json", "proposed.json"]
+    assert (
+        f"wrote {len(on_disk)} files to {out_dir}: tables, figures and the report, and "
+        f"3 run records in runs/"
+    ) in out

@@ -473,7 +473,15 @@ def reproduce(
         kwargs.update(tuned_trials=tune_trials, workers=workers)
     report = _reproduce(folder, **kwargs) or {}
     files = report.get("files", [])
-    stdout.print(f"wrote {len(files)} files to {folder}" if files else f"results in {folder}")
+    n_records = sum(Path(p).parent.name == "runs" for p in files)
+    stdout.print(
+        f"wrote {len(files)} files to {folder}: tables, figures and the report, and "
+        f"{n_records} run records in runs/"
+        if files
+        else f"results in {folder}",
+        markup=False,
+        soft_wrap=True,
+    )
     for line in report.get("findings", [])[:10]:
         stdout.print(f"  {line}", markup=False)
     failed = [name for name, rec in report.get("runs", {}).items() if rec["status"] != "ok"]

@@ -127,7 +127,8 @@ def reproduce(
         ``table1``, ``table2``, ``reductions``, ``table_extra``, ``ablation``,
         ``sensitivity``, ``noise_scale``, ``noise_bandwidth``, ``inertia_sweep`` (lists of row
         dicts), ``runs`` (run records by name), ``findings`` (statements), ``reading``
-        (:func:`.reading.analyse`), ``files`` (paths written) and ``elapsed_s``.
+        (:func:`.reading.analyse`), ``files`` (every path written: tables, figures, report,
+        run records) and ``elapsed_s``.
     """
     duration = scalar("duration", duration, positive=True)
     steps("duration", duration, PAPER_TIME_STEP, step_name="the paper's time step")
@@ -160,34 +161,41 @@ def _reproduce(
 ):
     t0 = IAE_T0 if duration > IAE_T0 + 1.0 else 0.0
     records, results, kept = {}, {}, {}
+    record_files: list[Path] = []
     bar = _progress(progress, len(runs))
     task = None
     if bar is not None:
         bar.start()
         task = bar.add_task("", total=len(runs))
+
+    def run_extra(spec):
+        # a run the closer reading asks for counts on the bar like the others: the bar ends
+        # at the number of runs the report says finished
+        if bar is not None:
+            bar.update(task, total=bar.tasks[0].total + 1, description=spec.name)
+        rec, res = run_one(spec, duration=duration, seed=seed, t0=t0)
+        record_files.append(_write_record(out, rec))
+        if bar is not None:
+            bar.advance(task)
+        return rec, res
+
     try:
         for spec in runs:
             if bar is not None:
                 bar.update(task, description=spec.name)
             rec, res = run_one(spec, duration=duration, seed=seed, t0=t0)
             records[spec.name] = rec
-            _write_record(out, rec)
+            record_files.append(_write_record(out, rec))
             if res is not None and spec.group in ("paper", "noise", "classical"):
                 results[spec.name] = res
             if res is not None and reading.keeps(spec):
                 kept[spec.name] = res
             if bar is not None:
                 bar.advance(task)
+        rd = reading.analyse(records, kept, runs=runs, run_extra=run_extra, out=out)
     finally:
         if bar is not None:
             bar.stop()
-
-    def run_extra(spec):
-        rec, res = run_one(spec, duration=duration, seed=seed, t0=t0)
-        _write_record(out, rec)
-        return rec, res
-
-    rd = reading.analyse(records, kept, runs=runs, run_extra=run_extra, out=out)
     kept.clear()
     sim_time = time.perf_counter() - start
 
@@ -260,12 +268,18 @@ def _reproduce(
         reading=rd,
     )
     elapsed = time.perf_counter() - start
+    # every table is written as .csv and .md (write_table), the tuned one as table_tuned
+    table_files = [
+        out / f"{'table_tuned' if name == 'tuned' else name}{suffix}"
+        for name in md
+        for suffix in (".csv", ".md")
+    ]
     return {
         **tables,
         "runs": records,
         "findings": stated,
         "reading": rd,
-        "files": [*figs, *files],
+        "files": [*table_files, *figs, *files, *dict.fromkeys(record_files)],
         "elapsed_s": elapsed,
     }
 
