@@ -153,3 +153,44 @@ def test_labels_and_colours_come_from_the_controller_classes(monkeypatch):
     monkeypatch.setitem(CONTROLLERS, "mine", Mine)
     assert plots.LABELS["mine"] == "Mine" and _color("Mine", 0) == "tab:cyan"
     assert _color("Nobody", 3) == "C3"
+
+
+def test_an_input_with_a_zero_limit_draws_without_a_warning(short_run, recwarn):
+    import warnings
+
+    # the Otter's sway is not actuated: tau_max = [133.4 N, 0, 73.6 N m]
+    res = dataclasses.replace(short_run, settings={**short_run.settings, "tau_max": (80, 0, 5)})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # matplotlib's "identical low and high ylims" fails
+        fig = plots.inputs_figure(res)
+        fig.canvas.draw()
+    lo, hi = fig.axes[1].get_ylim()
+    peak = max(np.abs(res.tau_cmd[:, 1]).max(), np.abs(res.tau[:, 1]).max())
+    assert hi == pytest.approx(1.1 * peak) and lo == pytest.approx(-1.1 * peak)
+    assert fig.axes[0].get_ylim() == pytest.approx((-128.0, 128.0))  # 1.6 x the limit
+    # nothing drawn at all (every input zero): a unit window, still no warning
+    flat = dataclasses.replace(res, tau=0 * res.tau, tau_cmd=0 * res.tau_cmd)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert plots.inputs_figure(flat).axes[1].get_ylim() == pytest.approx((-1.0, 1.0))
+
+
+def test_the_path_zoom_follows_the_run_own_start(short_run):
+    fig = plots.path_figure({"proposed": short_run})
+    zoom = fig.axes[1]
+    x, y = short_run.eta[:, 0], short_run.eta[:, 1]  # a 3 s run: all of it is in the zoom
+    xd, yd = short_run.eta_d[:, 0], short_run.eta_d[:, 1]
+    lo_x, hi_x = min(x.min(), xd.min()), max(x.max(), xd.max())
+    lo_y, hi_y = min(y.min(), yd.min()), max(y.max(), yd.max())
+    pad = 0.08 * max(hi_x - lo_x, hi_y - lo_y)
+    assert zoom.get_xlim() == pytest.approx((lo_x - pad, hi_x + pad))
+    assert zoom.get_ylim() == pytest.approx((lo_y - pad, hi_y + pad))
+    # moved 100 m away, the zoom moves with the run instead of showing the paper's corner
+    far = dataclasses.replace(
+        short_run,
+        eta=short_run.eta + [100.0, -50.0, 0.0],
+        eta_d=short_run.eta_d + [100.0, -50.0, 0.0],
+    )
+    moved = plots.path_figure({"proposed": far}).axes[1]
+    assert moved.get_xlim() == pytest.approx((lo_x - pad + 100.0, hi_x + pad + 100.0))
+    assert moved.get_ylim() == pytest.approx((lo_y - pad - 50.0, hi_y + pad - 50.0))

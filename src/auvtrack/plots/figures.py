@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +28,33 @@ from .style import (
     subplots,
 )
 
+ZOOM_START_S = 10.0
+"""The path figure's zoom panel shows the paths over the first this many seconds."""
+
+
+def _start_window(points: list[np.ndarray], margin: float = 0.08):
+    """((x_lo, x_hi), (y_lo, y_hi)) around the finite ``points`` ((n, 2) arrays), widened by
+    ``margin`` of the larger side on each side; None when there is no finite point."""
+    xy = np.concatenate([np.asarray(p, dtype=float).reshape(-1, 2) for p in points])
+    xy = xy[np.isfinite(xy).all(axis=1)]
+    if not xy.size:
+        return None
+    lo, hi = xy.min(axis=0), xy.max(axis=0)
+    pad = margin * max(float((hi - lo).max()), 1e-3)  # a point alone still gets a window
+    return (lo[0] - pad, hi[0] + pad), (lo[1] - pad, hi[1] + pad)
+
+
+def _input_limit(limit: float, *series: np.ndarray) -> float:
+    """Half-height of an input panel: 1.6 times the actuator limit, or, for a channel whose
+    limit is zero (not actuated) or not finite, 1.1 times the largest finite input drawn
+    (1 when there is none): never the identical low and high ylims matplotlib warns of."""
+    if math.isfinite(limit) and limit > 0:
+        return 1.6 * limit
+    vals = np.concatenate([np.abs(np.asarray(a, dtype=float)).ravel() for a in series])
+    vals = vals[np.isfinite(vals)]
+    peak = float(vals.max()) if vals.size else 0.0
+    return 1.1 * peak if peak > 0 else 1.0
+
 
 def path_figure(results, *, title="Desired and actual paths in the horizontal plane") -> Figure:
     """x-y path of each result beside the desired path (Fig. 2)."""
@@ -38,17 +66,22 @@ def path_figure(results, *, title="Desired and actual paths in the horizontal pl
         a.plot(*first.eta[0, :2], "ko", ms=4, label="start")
         a.set_xlabel("x [m]")
         a.grid(alpha=0.3)
+    starts = [first.eta_d[first.t <= ZOOM_START_S, :2]]
     for i, (lab, r) in enumerate(results.items()):
         xx, yy = r.eta[:, 0], r.eta[:, 1]
         ax.plot(xx, yy, color=_color(lab, i), lw=1.1, label=_legend_label(lab, r))
-        m = r.t <= 10.0
+        m = r.t <= ZOOM_START_S
         axi.plot(xx[m], yy[m], color=_color(lab, i), lw=1.0)
+        starts.append(r.eta[m, :2])
     ax.set_ylabel("y [m]")
     ax.legend(loc="best", fontsize=8)
-    # zoom on the start, where the controllers differ most
-    axi.set_xlim(-2.5, 8.0)
-    axi.set_ylim(-1.5, 6.0)
-    axi.set_title("zoom: first 10 s", fontsize=9)
+    # zoom on the start, where the controllers differ most: the window of this run's own
+    # first seconds (actual and desired), not the paper's (x in [-2.5, 8], y in [-1.5, 6])
+    window = _start_window(starts)
+    if window is not None:
+        axi.set_xlim(*window[0])
+        axi.set_ylim(*window[1])
+    axi.set_title(f"zoom: first {ZOOM_START_S:g} s", fontsize=9)
     fig = _finish(fig, title)
     fig.subplots_adjust(left=0.07, wspace=0.18)
     return fig
@@ -157,20 +190,20 @@ def inputs_figure(result, *, title=None, tau_max=None, zoom_t=(0.0, 5.0)) -> Fig
     for c, ax in enumerate(axes):
         _plot(ax, r.t, r.tau_cmd[:, c], color="0.6", lw=0.8, label="commanded")
         _plot(ax, r.t, r.tau[:, c], color="tab:red", lw=1.0, label="applied (saturated)")
-        for sgn in (1, -1):
+        for sgn in (1, -1) if math.isfinite(tau_max[c]) else ():  # no line at infinity
             ax.axhline(
                 sgn * tau_max[c], color="k", ls="--", lw=0.9, label="±limit" if sgn == 1 else None
             )
         ax.set_ylabel(names[c])
         ax.grid(alpha=0.3)
-        lim = 1.6 * tau_max[c]
+        lim = _input_limit(float(tau_max[c]), r.tau_cmd[:, c], r.tau[:, c])
         ax.set_ylim(-lim, lim)
         if r.t[-1] > zoom_t[1] + 1.0:
             axi = _inset(ax, (0.55, 0.58, 0.42, 0.38))
             m = (r.t >= zoom_t[0]) & (r.t <= zoom_t[1])
             axi.plot(r.t[m], r.tau_cmd[m, c], color="0.6", lw=0.7)
             axi.plot(r.t[m], r.tau[m, c], color="tab:red", lw=0.8)
-            for sgn in (1, -1):
+            for sgn in (1, -1) if math.isfinite(tau_max[c]) else ():
                 axi.axhline(sgn * tau_max[c], color="k", ls="--", lw=0.7)
             axi.set_ylim(-lim, lim)
             axi.set_title(f"{zoom_t[0]:g}–{zoom_t[1]:g} s", fontsize=7, pad=2)
