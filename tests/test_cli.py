@@ -455,3 +455,55 @@ def test_reproduce_counts_match_the_runs_and_the_files(capsys, tmp_path, monkeyp
         f"wrote {len(on_disk)} files to {out_dir}: tables, figures and the report, and "
         f"3 run records in runs/"
     ) in out
+
+
+def test_the_sweep_summary_reads_at_80_columns():
+    import io
+
+    from rich.console import Console
+
+    from auvtrack.cli import _sweep_table
+
+    rows = [
+        {
+            "controller.kind": "proposed",
+            "controller.feedback_gain": gain,
+            "runs": 40,
+            "ok": 39,
+            "iae_x_n": 39,
+            "iae_x_mean": 0.0123456 * gain,
+            "iae_x_std": 1.2e-5,
+            "iae_x_min": 0.0101,
+            "iae_x_max": float("nan"),
+        }
+        for gain in (4, 6, 8)
+    ]
+    buf = io.StringIO()
+    Console(file=buf, width=80).print(_sweep_table(rows, "iae_x", 40))
+    lines = buf.getvalue().splitlines()
+    assert max(len(line) for line in lines) <= 80
+    assert "…" not in buf.getvalue()  # nothing cut: "control…", "iae_x_me…" before
+    header = next(i for i, line in enumerate(lines) if "feedback_gain" in line)
+    assert "controller." in lines[header - 1]
+    assert lines[header].split() == [
+        "kind",
+        "feedback_gain",
+        "runs",
+        "ok",
+        "n",
+        "mean",
+        "std",
+        "min",
+        "max",
+    ]
+    assert lines[header + 2].split() == [
+        "proposed",
+        "4",
+        "40",
+        "39",
+        "39",
+        "0.04938",
+        "1.2e-05",
+        "0.0101",
+        "n/a",
+    ]

@@ -612,17 +612,36 @@ def sweep(
         bar.close()
     summary = result.aggregate(metric)
     write_csv(folder / "summary.csv", summary)
-    table = _table(title=f"{metric} over {len(seed_list)} seed(s) per grid point")
-    for col in summary[0]:
-        table.add_column(col, justify="right")
-    for row in summary:
-        table.add_row(*(_fmt(v) if isinstance(v, float) else str(v) for v in row.values()))
-    stdout.print(table)
+    stdout.print(_sweep_table(summary, metric, len(seed_list)))
     stdout.print(
         f"{len(result.rows)} cases, {result.n_diverged} not ok; rows in {folder / 'cases.csv'}"
     )
     if result.n_diverged:
         raise typer.Exit(1)
+
+
+def _sweep_table(summary: list[dict], metric: str, n_seeds: int) -> Table:
+    """The sweep's summary as a table that reads at 80 columns: the statistics' headers
+    without the metric's prefix (the title names it), headers and cells folded onto more
+    lines instead of cut ("control…", "iae_x_me…")."""
+    from rich import box  # deferred: a table only in a command's output
+
+    table = _table(
+        title=f"{metric} over {n_seeds} seed(s) per grid point: mean, std, min, max "
+        f"over the n runs that finished ok",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,  # no vertical rules: 2 columns more per grid key at 80
+        show_edge=False,
+        collapse_padding=True,
+    )
+    prefix = f"{metric}_"
+    for col in summary[0]:
+        # a grid key on two lines, section over key: "controller." / "feedback_gain"
+        head = col[len(prefix) :] if col.startswith(prefix) else col.replace(".", ".\n")
+        table.add_column(escape(head), justify="right", overflow="fold")
+    for row in summary:
+        table.add_row(*(escape(_fmt(v) if isinstance(v, float) else str(v)) for v in row.values()))
+    return table
 
 
 CAMPAIGN_HELP = (
