@@ -172,11 +172,16 @@ def test_check_example_file(capsys):
 def test_run_writes_everything(capsys, tmp_path):
     cfg = _toml(tmp_path, "[simulation]\nduration = 2.0\n\n[metrics]\nt0 = 1.0\n")
     out_dir = tmp_path / "out"
-    code, out, err = _run(capsys, "run", cfg, "--out", str(out_dir))
+    code, out, err = _run(capsys, "run", cfg, "--out", str(out_dir), "--save", "npz,mat")
     assert code == 0, err
     for name in ("metrics.json", "metrics.csv", "timeseries.npz", "timeseries.mat", "config.toml"):
         assert (out_dir / name).is_file(), name
-    assert list(out_dir.glob("*.png")), "no figures"
+    n_png = len(list(out_dir.glob("*.png")))
+    assert n_png, "no figures"
+    assert (
+        f"wrote {5 + n_png} files to {out_dir}: metrics.json, metrics.csv, config.toml, "
+        f"timeseries.npz, timeseries.mat, {n_png} figures (PNG)"
+    ) in out
 
     n = 2001  # 2 s at 1 ms, both ends
     with np.load(out_dir / "timeseries.npz") as z:
@@ -192,6 +197,7 @@ def test_run_writes_everything(capsys, tmp_path):
 
     metrics = json.loads((out_dir / "metrics.json").read_text())
     assert metrics["status"] == "ok" and metrics["t0"] == 1.0
+    assert metrics["saved"] == "npz,mat"
     assert metrics["iae_x"] > 0 and metrics["iae0_x"] > metrics["iae_x"]
     with (out_dir / "metrics.csv").open() as fh:
         rows = list(csv.DictReader(fh))
@@ -216,6 +222,32 @@ def test_run_no_figures_and_diverged(capsys, tmp_path):
     metrics = json.loads((out_dir / "metrics.json").read_text())
     assert metrics["status"] == "diverged"
     assert (out_dir / "timeseries.npz").is_file() and (out_dir / "config.toml").is_file()
+    assert not (out_dir / "timeseries.mat").exists()  # npz only, unless --save says more
+    assert metrics["saved"] == "npz"
+    assert f"wrote 4 files to {out_dir}: metrics.json, metrics.csv, config.toml, " in out
+
+
+@pytest.mark.parametrize(
+    ("save", "message"),
+    [
+        ("npz,xlsx", "--save: unknown format 'xlsx'; expected a comma-separated list of npz"),
+        (",", "--save: empty; give one or more of npz, mat, parquet, csv"),
+    ],
+)
+def test_run_refuses_an_unknown_save_format_before_running(capsys, tmp_path, save, message):
+    code, out, err = _run(capsys, "run", "--out", str(tmp_path / "o"), "--save", save)
+    assert code == 2
+    assert message in err and "Traceback" not in out + err
+    assert not (tmp_path / "o").exists()  # refused before the folder or the run
+
+
+def test_run_parquet_without_pyarrow_names_the_install(capsys, tmp_path, monkeypatch):
+    monkeypatch.setitem(sys.modules, "pyarrow", None)  # import pyarrow raises ImportError
+    code, _, err = _run(capsys, "run", "--out", str(tmp_path / "o"), "--save", "npz,parquet")
+    assert code == 2
+    assert "--save: parquet needs pyarrow, which is not installed" in err
+    assert "pip install 'auvtrack[campaign]'" in err
+    assert not (tmp_path / "o").exists()
 
 
 def test_run_figures_through_plots(capsys, tmp_path, monkeypatch):
@@ -235,7 +267,7 @@ def test_run_figures_through_plots(capsys, tmp_path, monkeypatch):
     code, out, _ = _run(capsys, "run", cfg, "--out", str(tmp_path / "o"))
     assert code == 0
     assert calls == [("ok", tmp_path / "o")]
-    assert "wrote 6 files" in out
+    assert "wrote 5 files" in out and "timeseries.npz, 1 figure (PNG)" in out
 
 
 def test_default_config_used_without_file(monkeypatch, tmp_path, capsys):
@@ -326,3 +358,152 @@ def test_bad_disturbance_csv_exit_2_names_file_and_line(capsys, tmp_path):
     assert code == 2 and "d.csv, line 4: t = 40 does not increase" in err
     assert len(err.strip().splitlines()) == 1
     assert not (tmp_path / "out").exists()
+
+
+# --- every help text is printed as written (issue 17 §2) -----------------------------------
+
+_BOX = str.maketrans({c: " " for c in "│╭╮╰╯─"})
+
+
+def _flat(text: str) -> str:
+    """Text without the help panels' box drawing, whitespace collapsed."""
+    return " ".join(text.translate(_BOX).split())
+
+
+def _help_texts():
+    """(command path, one help text of the source) for the app, each command and option."""
+    import inspect
+
+    import typer.main
+
+    from auvtrack.cli import app
+
+    group = typer.main.get_command(app)
+    yield [], inspect.cleandoc(group.help or "")
+    for name, cmd in group.commands.items():
+        yield [], inspect.cleandoc(cmd.help or "").split("\n\n")[0]  # the list of commands
+        for paragraph in inspect.cleandoc(cmd.help or "").split("\n\n"):
+            yield [name], paragraph
+        for param in cmd.params:
+            if getattr(param, "help", None):
+                yield [name], param.help
+
+
+@pytest.mark.parametrize("columns", ["80", "200"])
+def test_every_help_text_is_printed_as_written(capsys, monkeypatch, columns):
+    monkeypatch.setenv("COLUMNS", columns)
+    monkeypatch.setenv("TERMINAL_WIDTH", columns)
+    printed: dict[tuple, str] = {}
+    texts = list(_help_texts())
+    assert len(texts) > 40  # every command's docstring paragraphs and options
+    for path, text in texts:
+        key = tuple(path)
+        if key not in printed:
+            code, out, _ = _run(capsys, *path, "--help")
+            assert code == 0
+            printed[key] = _flat(out)
+        assert _flat(text) in printed[key], (path, text)
+    # the words rich markup used to eat, and the usage line's single brackets
+    assert "a run config plus [campaign] and [uncertainty]" in printed["campaign",]
+    assert 'pip install "auvtrack[dask]"' in printed["sweep",]
+    assert "An optional [tune] table" in printed["tune",]
+    assert "Usage: auvtrack sweep [OPTIONS] [CONFIG.toml]" in printed["sweep",]
+    assert "[[" not in " ".join(printed.values())
+
+
+# --- reproduce: the counts it prints match what it did (issue 17 §2) -----------------------
+
+
+def test_reproduce_counts_match_the_runs_and_the_files(capsys, tmp_path, monkeypatch):
+    import dataclasses
+    import functools
+
+    from rich.progress import Progress
+
+    import auvtrack.experiments as experiments
+    from auvtrack.experiments import RUNS, paper
+
+    small = [s for s in RUNS if s.name in ("proposed", "pid")]
+    assert len(small) == 2
+    extra = dataclasses.replace(small[0], name="proposed-extra")
+    bars = []
+
+    def progress(enabled, total):  # the real bar's counting, not drawn
+        bars.append(Progress(disable=True))
+        return bars[-1]
+
+    real_analyse = paper.reading.analyse
+
+    def analyse(records, kept, *, runs, run_extra, out):  # the closer reading asks one run more
+        records[extra.name], _ = run_extra(extra)
+        return real_analyse(records, kept, runs=runs, run_extra=None, out=out)
+
+    monkeypatch.setattr(paper, "_progress", progress)
+    monkeypatch.setattr(paper.reading, "analyse", analyse)
+    monkeypatch.setattr(experiments, "reproduce", functools.partial(paper.reproduce, runs=small))
+    monkeypatch.setenv("COLUMNS", "200")
+    out_dir = tmp_path / "r"
+    code, out, err = _run(capsys, "reproduce", "--out", str(out_dir), "--duration", "11.5")
+    assert code == 0, err
+    (task,) = bars[0].tasks
+    assert task.completed == task.total == 3  # the bar ends where the report's count is
+    assert "All 3 runs finished without diverging." in out
+    on_disk = [p for p in out_dir.rglob("*") if p.is_file() and p.name != ".auvtrack.lock"]
+    records = sorted(p.name for p in (out_dir / "runs").iterdir())
+    assert records == ["pid.json", "proposed-extra.json", "proposed.json"]
+    assert (
+        f"wrote {len(on_disk)} files to {out_dir}: tables, figures and the report, and "
+        f"3 run records in runs/"
+    ) in out
+
+
+def test_the_sweep_summary_reads_at_80_columns():
+    import io
+
+    from rich.console import Console
+
+    from auvtrack.cli import _sweep_table
+
+    rows = [
+        {
+            "controller.kind": "proposed",
+            "controller.feedback_gain": gain,
+            "runs": 40,
+            "ok": 39,
+            "iae_x_n": 39,
+            "iae_x_mean": 0.0123456 * gain,
+            "iae_x_std": 1.2e-5,
+            "iae_x_min": 0.0101,
+            "iae_x_max": float("nan"),
+        }
+        for gain in (4, 6, 8)
+    ]
+    buf = io.StringIO()
+    Console(file=buf, width=80).print(_sweep_table(rows, "iae_x", 40))
+    lines = buf.getvalue().splitlines()
+    assert max(len(line) for line in lines) <= 80
+    assert "…" not in buf.getvalue()  # nothing cut: "control…", "iae_x_me…" before
+    header = next(i for i, line in enumerate(lines) if "feedback_gain" in line)
+    assert "controller." in lines[header - 1]
+    assert lines[header].split() == [
+        "kind",
+        "feedback_gain",
+        "runs",
+        "ok",
+        "n",
+        "mean",
+        "std",
+        "min",
+        "max",
+    ]
+    assert lines[header + 2].split() == [
+        "proposed",
+        "4",
+        "40",
+        "39",
+        "39",
+        "0.04938",
+        "1.2e-05",
+        "0.0101",
+        "n/a",
+    ]

@@ -26,20 +26,38 @@ from typing import TYPE_CHECKING, Any
 import typer
 from rich.console import Console
 from rich.markup import escape
-from rich.table import Table
 
-from . import sim as _sim  # _sim.simulate looked up per run: a caller may replace it
-from ._validation import ConfigError
 from ._version import __version__
 from ._workers import Interrupted, terminate_on_signals
-from .conditions import UNCHECKABLE, all_pass
-from .io import FolderLock, write_csv
-from .metrics import iae
-from .sim.simulate import check_run_size
 
 if TYPE_CHECKING:
     from rich.console import JustifyMethod
     from rich.progress import Progress, TaskID
+    from rich.table import Table
+
+# `auvtrack --help` answers from typer, rich and this file alone (issue 20 item 3): every
+# module of the package that imports numpy, numba, scipy or pydantic is imported inside the
+# command that needs it, with a `# deferred:` comment.
+
+
+def _config_error() -> type[Exception]:
+    """:class:`auvtrack.ConfigError`, imported when a command raises or catches it."""
+    from ._validation import ConfigError  # deferred: numpy, not for --help
+
+    return ConfigError
+
+
+def _bad_input(message: str) -> Exception:
+    """A :class:`auvtrack.ConfigError` to raise: bad input, one line on stderr, exit 2."""
+    return _config_error()(message)
+
+
+def _table(*args, **kwargs) -> Table:
+    """A rich Table (rich.table is imported by a command that prints one)."""
+    from rich.table import Table  # deferred: a table only in a command's output
+
+    return Table(*args, **kwargs)
+
 
 __all__ = ["app", "main"]
 
@@ -81,7 +99,7 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
-    rich_markup_mode="rich",
+    rich_markup_mode=None,  # help texts print as written: "[campaign]" is a TOML table, not markup
 )
 
 stdout = Console(highlight=False)
@@ -116,9 +134,9 @@ def _load(config: Path | None):
 def _out_path(text: str, field: str = "--out") -> Path:
     """The --out text as a path; an empty one is refused (it would mean the current folder)."""
     if not text.strip():
-        raise ConfigError(f"{field}: empty path; give a folder, e.g. {field} results/run")
+        raise _bad_input(f"{field}: empty path; give a folder, e.g. {field} results/run")
     if "\0" in text:
-        raise ConfigError(f"{field}: the path contains a NUL character")
+        raise _bad_input(f"{field}: the path contains a NUL character")
     return Path(text)
 
 
@@ -131,17 +149,19 @@ def _prepare_out(text: str, what: str, *, lock: bool = True) -> tuple[Path, obje
     out = _out_path(text)
     try:
         if out.exists() and not out.is_dir():
-            raise ConfigError(f"--out: {out} exists and is not a directory")
+            raise _bad_input(f"--out: {out} exists and is not a directory")
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise ConfigError(f"--out: cannot create {out} ({exc.strerror})") from None
+        raise _bad_input(f"--out: cannot create {out} ({exc.strerror})") from None
     try:  # os.access says yes to root and on special file systems: try for real
         with tempfile.TemporaryFile(dir=out):
             pass
     except OSError as exc:
-        raise ConfigError(f"--out: cannot write into {out} ({exc.strerror})") from None
+        raise _bad_input(f"--out: cannot write into {out} ({exc.strerror})") from None
     if not lock:
         return out, None
+    from .io import FolderLock  # deferred: numpy, not for --help
+
     return out, FolderLock(out, field="--out", what=what).acquire()
 
 
@@ -201,9 +221,11 @@ class _DelayedProgress:
 
 
 def _iae_or_none(res, t0):
+    from .metrics import iae  # deferred: numpy, not for --help
+
     try:
         return iae(res, t0)
-    except ConfigError:
+    except _config_error():
         return None
 
 
@@ -256,8 +278,16 @@ def run(
     ),
     out: str = _out_option(
         "results/run",
-        "Output folder (created): metrics.json, metrics.csv, "
-        "timeseries.npz, timeseries.mat, config.toml and figures.",
+        "Output folder (created): metrics.json, metrics.csv, config.toml, "
+        "the time series (--save) and figures.",
+    ),
+    save: str = typer.Option(
+        "npz",
+        "--save",
+        metavar="npz,mat,parquet,csv",
+        help="Formats of the time series, comma-separated, each written as "
+        "timeseries.FORMAT: npz (numpy; read back by auvtrack.Result.load_npz), mat "
+        "(MATLAB v5), parquet (needs pyarrow: pip install 'auvtrack[campaign]'), csv.",
     ),
     figures: bool = typer.Option(
         True, "--figures/--no-figures", help="Write the PNG figures (auvtrack.plots.run_figures)."
@@ -269,9 +299,11 @@ def run(
     writes its results, prints why and exits with status 1. Every file is
     replaced atomically, and --out is locked while the command runs.
     """
+    from . import sim as _sim  # deferred: numba, not for --help
     from .config import build_scenario  # deferred: pydantic, not for --help
-    from .run_folder import write_run  # deferred: config and plots (matplotlib), not for --help
+    from .run_folder import parse_save, write_run  # deferred: config and plots (matplotlib)
 
+    formats = parse_save(save, field="--save")  # a missing pyarrow is said before the run
     cfg = _load(config)
     scenario = build_scenario(cfg)
     folder, _lock = _prepare_out(out, "auvtrack run")
@@ -283,6 +315,7 @@ def run(
 
     bar = _DelayedProgress(f"simulating {escape(sim.name)}")
     try:
+        # looked up per run, not bound at import: a caller may replace auvtrack.sim.simulate
         res = _sim.simulate(
             scenario, progress=bar, chunk_seconds=max(sim.duration / 100.0, sim.time_step)
         )
@@ -292,15 +325,15 @@ def run(
     t0 = cfg.metrics.t0
     exit_code = 0
     try:
-        written = write_run(res, folder, config=cfg, figures=figures)
+        written = write_run(res, folder, config=cfg, figures=figures, save=formats)
     except ImportError as exc:  # auvtrack.plots missing: everything but the figures
         stderr.print(
             f"auvtrack: figures skipped: auvtrack.plots is not available ({exc})", markup=False
         )
-        written = write_run(res, folder, config=cfg, figures=False)
+        written = write_run(res, folder, config=cfg, figures=False, save=formats)
         exit_code = 1
 
-    table = Table(title="IAE, eq. (48)", title_justify="left")
+    table = _table(title="IAE, eq. (48)", title_justify="left")
     table.add_column("channel")
     table.add_column(f"t0 = {t0:g} s", justify="right")
     table.add_column("t0 = 0 s", justify="right")
@@ -317,12 +350,21 @@ def run(
             markup=False,
             soft_wrap=True,
         )
-    stdout.print(f"wrote {len(written)} files to {folder}")
+    stdout.print(_written_line(written, folder), markup=False, soft_wrap=True)
     if res.status != "ok":
         stderr.print(f"[bold red]diverged[/]: {res.message}", soft_wrap=True)
         raise typer.Exit(1)
     stdout.print(f"status: [green]{res.status}[/] (t = {res.t_stop:g} s)")
     raise typer.Exit(exit_code)
+
+
+def _written_line(written: list[Path], folder: Path) -> str:
+    """``wrote N files to DIR: metrics.json, ..., timeseries.npz, and 10 figures (PNG)``."""
+    pngs = [p for p in written if p.suffix == ".png"]
+    names = [p.name for p in written if p.suffix != ".png"]
+    if pngs:
+        names.append(f"{len(pngs)} figure{'s' if len(pngs) != 1 else ''} (PNG)")
+    return f"wrote {len(written)} files to {folder}: {', '.join(names)}"
 
 
 def _fmt_side(values: list[float]) -> str:
@@ -345,11 +387,12 @@ def check(
     rho = ||M^-1||_F of the vehicle's nominal inertia; K_chi > 5/2 I; l_a >= l_c^2.
     Exits 0 when every condition holds, 1 otherwise.
     """
+    from .conditions import UNCHECKABLE, all_pass  # deferred: numpy, not for --help
     from .config import check_conditions  # deferred: pydantic, not for --help
 
     cfg = _load(config)
     rows = check_conditions(cfg)
-    table = Table(title=f"Design conditions: {escape(cfg.simulation.name)}", title_justify="left")
+    table = _table(title=f"Design conditions: {escape(cfg.simulation.name)}", title_justify="left")
     columns: tuple[tuple[str, JustifyMethod], ...] = (
         ("condition", "left"),
         ("source", "left"),
@@ -415,8 +458,9 @@ def reproduce(
 ):
     """Run the paper's experiment (Section 4) and write Tables 1 and 2, the figures and a report."""
     if not math.isfinite(duration) or duration <= 0:
-        raise ConfigError(f"--duration: must be a positive number of seconds, got {duration}")
+        raise _bad_input(f"--duration: must be a positive number of seconds, got {duration}")
     from .experiments.paper import PAPER_TIME_STEP  # deferred: matplotlib, not for --help
+    from .sim.simulate import check_run_size  # deferred: numba, not for --help
 
     check_run_size(duration, PAPER_TIME_STEP, field="--duration")  # before the first of 30 runs
     folder, _lock = _prepare_out(out, "auvtrack reproduce")
@@ -429,7 +473,15 @@ def reproduce(
         kwargs.update(tuned_trials=tune_trials, workers=workers)
     report = _reproduce(folder, **kwargs) or {}
     files = report.get("files", [])
-    stdout.print(f"wrote {len(files)} files to {folder}" if files else f"results in {folder}")
+    n_records = sum(Path(p).parent.name == "runs" for p in files)
+    stdout.print(
+        f"wrote {len(files)} files to {folder}: tables, figures and the report, and "
+        f"{n_records} run records in runs/"
+        if files
+        else f"results in {folder}",
+        markup=False,
+        soft_wrap=True,
+    )
     for line in report.get("findings", [])[:10]:
         stdout.print(f"  {line}", markup=False)
     failed = [name for name, rec in report.get("runs", {}).items() if rec["status"] != "ok"]
@@ -445,7 +497,9 @@ def reproduce(
 
 @app.command()
 def sweep(
-    config: Path | None = typer.Argument(None, metavar="[CONFIG.toml]", help=CONFIG_HELP),
+    config: Path | None = typer.Argument(
+        None, help=CONFIG_HELP, show_default=False, metavar="CONFIG.toml"
+    ),
     set_: list[str] = typer.Option(
         [],
         "--set",
@@ -498,6 +552,7 @@ def sweep(
     finished and exits 130 / 143; the same command with --resume finishes it.
     """
     from .config import read_toml  # deferred: pydantic, not for --help
+    from .io import write_csv  # deferred: numpy, not for --help
     from .sweep import (  # deferred: the engines of many runs, not for --help
         METRIC_COLUMNS,
         SweepAborted,
@@ -513,7 +568,7 @@ def sweep(
             stdout.print(line, markup=False, soft_wrap=True)
         raise typer.Exit(0)
     if metric not in METRIC_COLUMNS:
-        raise ConfigError(f"--metric: expected one of {', '.join(METRIC_COLUMNS)}, got {metric!r}")
+        raise _bad_input(f"--metric: expected one of {', '.join(METRIC_COLUMNS)}, got {metric!r}")
     base = {} if config is None else read_toml(config)
     grid = grid_from_sets(set_)
     seed_list = parse_seeds(seeds)
@@ -557,17 +612,36 @@ def sweep(
         bar.close()
     summary = result.aggregate(metric)
     write_csv(folder / "summary.csv", summary)
-    table = Table(title=f"{metric} over {len(seed_list)} seed(s) per grid point")
-    for col in summary[0]:
-        table.add_column(col, justify="right")
-    for row in summary:
-        table.add_row(*(_fmt(v) if isinstance(v, float) else str(v) for v in row.values()))
-    stdout.print(table)
+    stdout.print(_sweep_table(summary, metric, len(seed_list)))
     stdout.print(
         f"{len(result.rows)} cases, {result.n_diverged} not ok; rows in {folder / 'cases.csv'}"
     )
     if result.n_diverged:
         raise typer.Exit(1)
+
+
+def _sweep_table(summary: list[dict], metric: str, n_seeds: int) -> Table:
+    """The sweep's summary as a table that reads at 80 columns: the statistics' headers
+    without the metric's prefix (the title names it), headers and cells folded onto more
+    lines instead of cut ("control…", "iae_x_me…")."""
+    from rich import box  # deferred: a table only in a command's output
+
+    table = _table(
+        title=f"{metric} over {n_seeds} seed(s) per grid point: mean, std, min, max "
+        f"over the n runs that finished ok",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,  # no vertical rules: 2 columns more per grid key at 80
+        show_edge=False,
+        collapse_padding=True,
+    )
+    prefix = f"{metric}_"
+    for col in summary[0]:
+        # a grid key on two lines, section over key: "controller." / "feedback_gain"
+        head = col[len(prefix) :] if col.startswith(prefix) else col.replace(".", ".\n")
+        table.add_column(escape(head), justify="right", overflow="fold")
+    for row in summary:
+        table.add_row(*(escape(_fmt(v) if isinstance(v, float) else str(v)) for v in row.values()))
+    return table
 
 
 CAMPAIGN_HELP = (
@@ -598,7 +672,7 @@ class _CaseProgress:
 
 
 def _print_rich_table(title: str, header: list, rows: list) -> None:
-    table = Table(title=title, title_justify="left")
+    table = _table(title=title, title_justify="left")
     for i, col in enumerate(header):
         table.add_column(col, justify="left" if i == 0 else "right")
     for row in rows:
@@ -752,7 +826,7 @@ def tune(
 
     data = read_toml(config)
     if all_ == (controller is not None):
-        raise ConfigError("tune: give exactly one of --controller NAME or --all")
+        raise _bad_input("tune: give exactly one of --controller NAME or --all")
     # no folder lock: several processes (or machines) may add trials to one study.db
     folder, _ = _prepare_out(out, "auvtrack tune", lock=False)
     start = time.perf_counter()
@@ -792,13 +866,22 @@ def tune(
     )
 
 
+# click cuts a command's line in the list of commands to the terminal's width ("write one...");
+# a short help given in full is wrapped instead: the first paragraph of each docstring
+for _info in app.registered_commands:
+    if _info.short_help is None and _info.callback is not None:
+        _info.short_help = " ".join(
+            inspect.cleandoc(_info.callback.__doc__ or "").split("\n\n")[0].split()
+        )
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``auvtrack`` script; returns (and exits with) the status."""
     try:
         with terminate_on_signals():  # SIGTERM unwinds like Ctrl-C: temporary files removed
             rv = app(args=argv, prog_name="auvtrack", standalone_mode=False)
         code = rv if isinstance(rv, int) else 0
-    except ConfigError as exc:
+    except _config_error() as exc:
         stderr.print(f"auvtrack: error: {exc}", markup=False, soft_wrap=True)
         code = 2
     except _cli_error_types() as exc:
