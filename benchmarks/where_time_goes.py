@@ -130,30 +130,18 @@ def main() -> None:
         best_of(lambda: sc.sensor_noise.sample_window(t_grid, np.random.default_rng(3)), n),
     )
     # the compiled loop alone, with the inputs simulate() would build
-    from auvtrack.controllers.base import diag_buffer
-    from auvtrack.sim import inputs
-    from auvtrack.sim.loop import LOOP_ARGS
+    from auvtrack.sim.bundles import loop_args, new_records, new_work
+    from auvtrack.sim.prepare import prepare
 
-    ref = inputs.reference_grid(sc, t_grid)
-    noise = inputs.full_noise(steps, *inputs.noise_window(sc, t_grid))
-    model = sc.plant_model()
-    loop = compiled_loop(type(sc.controller).kernel, model.kernel)
+    pre = prepare(sc)
+    loop = compiled_loop(type(sc.controller).kernel, pre.model.kernel)
 
     def loop_only(rows):
-        ctrl = sc.controller
-        pp, xp, w = inputs.plant_start(sc, model, steps)
-        p, x = inputs.controller_start(sc, xp[0:3], xp[3:6], noise[0])
+        p = prepare(sc, grid=(pre.t_grid, pre.ref))
         nrec = steps + 1 if rows else 2
-        a = dict(pp=pp, w=w, p=p, x=x, ref=ref, noise=noise, tau_max=np.asarray(sc.tau_max))
-        a.update(h=sc.time_step, control_every=1, record_every=1 if rows else steps + 1)
-        a.update(bound=sc.divergence_bound, k_begin=0, k_end=steps + 1, xp=xp)
-        a.update(tau_cmd=np.zeros(3), tau=np.zeros(3), diag=diag_buffer(ctrl.n_diagnostics))
-        a.update(meas=np.zeros((2, 3)), acc=np.zeros(0))
-        for name in ("out_eta", "out_nu", "out_tau_cmd", "out_tau"):
-            a[name] = np.empty((nrec, 3))
-        a["out_diag"] = np.empty((nrec, ctrl.n_diagnostics))
-        a["out_extra"] = np.empty((nrec, xp.shape[0] - 6))
-        loop(*[a[k] for k in LOOP_ARGS])
+        run = p.run._replace(record_every=1 if rows else steps + 1)
+        rec = new_records(nrec, sc.controller.n_diagnostics, p.plant.xp.shape[0] - 6)
+        loop(*loop_args(p.plant, p.controller, run, new_work(), rec, np.zeros(0), 0, steps + 1))
 
     t_rec = best_of(lambda: loop_only(True), n)
     t_norec = best_of(lambda: loop_only(False), n)

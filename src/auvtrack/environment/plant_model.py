@@ -28,7 +28,7 @@ from .._validation import ConfigError, scalar
 from ..vehicles import Vehicle
 from ..vehicles.dynamics import CALM_WATER_KERNEL
 from .current import CURRENT_KERNEL, CurrentNoise, OceanCurrent
-from .kernel import forced_kernel
+from .kernel import E_INVT, N_INPUTS, W0, forced_kernel
 from .model import Environment
 
 
@@ -106,6 +106,30 @@ class PlantModel:
         if self.environment is None:
             return base
         return _ForcedInputs(base, self.environment.inputs(self.time_step, seed))
+
+    @property
+    def n_inputs(self) -> int:
+        """Columns of an input row: the current's one, then the environment's."""
+        return W0 + (0 if self.environment is None else N_INPUTS)
+
+    def applied_index(self) -> tuple[int, int, int]:
+        """Per channel, where the applied input is in the plant state (an actuator's state),
+        or -1 where the saturated command of eq. (2) acts directly."""
+        start = self.actuator_index
+        if start is None or self.environment is None or not self.environment.has_actuators:
+            return (-1, -1, -1)
+        lagged = self.params[E_INVT : E_INVT + 3] != 0.0
+        return tuple(start + i if lagged[i] else -1 for i in range(3))  # type: ignore[return-value]
+
+    def applied(self, x: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """The applied input [N, N, N m] for plant state(s) ``x`` (..., n_state) and saturated
+        command(s) ``tau`` (..., 3): the actuator states where they act, else ``tau``."""
+        idx = self.applied_index()
+        out = np.array(tau, dtype=np.float64, copy=True)
+        for i, j in enumerate(idx):
+            if j >= 0:
+                out[..., i] = x[..., j]
+        return out
 
     @property
     def actuator_index(self) -> int | None:

@@ -4,7 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from .kernel import E_INVT, forces_along
+from .._layout import Fields
+from .kernel import N_INPUTS, W0, forces_along
+
+ENVIRONMENT_SERIES = Fields(("nu_c", 3), ("tau_env", 3), ("wave_elevation", 1), ("tau_sat", 3))
+"""The environment series a run may record, with their widths (for memory estimates)."""
+MAX_INPUT_COLUMNS = W0 + N_INPUTS
+"""The widest input row of a plant: the current's column, then the environment's."""
+MAX_EXTRA_STATES = 1 + 3
+"""The most states a plant has after nu: the current's speed and three actuator states."""
 
 
 def environment_series(model, w, idx, eta, tau_sat, extra):
@@ -49,6 +57,5 @@ def environment_series(model, w, idx, eta, tau_sat, extra):
     if not env.has_actuators:
         return out, tau_sat
     out["tau_sat"] = tau_sat.copy()
-    a = model.actuator_index - 6
-    acts = model.params[E_INVT : E_INVT + 3] != 0.0
-    return out, np.where(acts, extra[:, a : a + 3], tau_sat)
+    state = np.concatenate([eta, np.zeros_like(eta), extra], axis=1)  # indices of the state
+    return out, model.applied(state, tau_sat)

@@ -24,26 +24,53 @@ import math
 import numpy as np
 from numba import njit
 
+from .._layout import Fields
 from .._numerics import wrap_angle
 
 # --- layout of the running vector --------------------------------------------------
-A_T0 = 0  # start of the windowed metrics [s] (input)
-A_N = 1  # samples seen
-A_NWIN = 2  # samples seen with t >= t0
-A_TPREV = 3  # time of the previous sample [s]
-A_TWIN0 = 4  # time of the first sample in the window [s]
-A_TLAST = 5  # time of the last sample [s]
-A_PREV = 6  # (10) previous sample: |e| (3), e^2 (3), t |e| (3), ||tau||^2
-A_IAE = 16  # (3) integral of |e| over the window, eq. (48)
-A_ISE = 19  # (3) integral of e^2 over the window
-A_ITAE = 22  # (3) integral of t |e| over the window
-A_PEAK = 25  # (3) max |e| over the window
-A_IAE0 = 28  # (3) integral of |e| from t = 0
-A_ENERGY = 31  # integral of ||tau||^2 from t = 0
-A_SAT = 32  # (3) samples where |tau_cmd - tau| > SAT_TOL
-A_ELAST = 35  # (3) e of the last sample
-A_ACT = 38  # (3) plant-state index of each channel's applied input, -1: tau (input)
-N_ACC = 41
+PREVIOUS = Fields(("abs_e", 3), ("e2", 3), ("t_abs_e", 3), ("tau2", 1))
+"""The previous sample inside the running vector: |e|, e^2, t |e| (3 each), ||tau||^2."""
+ACC = Fields(
+    ("t0", 1),  # start of the windowed metrics [s] (input)
+    ("n", 1),  # samples seen
+    ("nwin", 1),  # samples seen with t >= t0
+    ("tprev", 1),  # time of the previous sample [s]
+    ("twin0", 1),  # time of the first sample in the window [s]
+    ("tlast", 1),  # time of the last sample [s]
+    ("prev", PREVIOUS.size),  # the previous sample (PREVIOUS)
+    ("iae", 3),  # integral of |e| over the window, eq. (48)
+    ("ise", 3),  # integral of e^2 over the window
+    ("itae", 3),  # integral of t |e| over the window
+    ("peak", 3),  # max |e| over the window
+    ("iae0", 3),  # integral of |e| from t = 0
+    ("energy", 1),  # integral of ||tau||^2 from t = 0
+    ("sat", 3),  # samples where |tau_cmd - tau| > SAT_TOL
+    ("elast", 3),  # e of the last sample
+    ("act", 3),  # plant-state index of each channel's applied input, -1: tau (input)
+)
+"""The running vector ``acc``, field by field."""
+A_T0 = ACC.at("t0")
+A_N = ACC.at("n")
+A_NWIN = ACC.at("nwin")
+A_TPREV = ACC.at("tprev")
+A_TWIN0 = ACC.at("twin0")
+A_TLAST = ACC.at("tlast")
+A_PREV = ACC.at("prev")
+A_IAE = ACC.at("iae")
+A_ISE = ACC.at("ise")
+A_ITAE = ACC.at("itae")
+A_PEAK = ACC.at("peak")
+A_IAE0 = ACC.at("iae0")
+A_ENERGY = ACC.at("energy")
+A_SAT = ACC.at("sat")
+A_ELAST = ACC.at("elast")
+A_ACT = ACC.at("act")
+N_ACC = ACC.size
+# offsets inside the previous sample
+P_ABS = PREVIOUS.at("abs_e")
+P_E2 = PREVIOUS.at("e2")
+P_TABS = PREVIOUS.at("t_abs_e")
+P_TAU2 = PREVIOUS.at("tau2")
 
 SAT_TOL = 1e-9  # as metrics.saturation_fraction
 WINDOW_SLACK = 1e-12  # as metrics._window: a sample at t0 - 1e-12 is inside
@@ -57,6 +84,16 @@ METRICS = (
 )
 """The metrics :func:`finish` returns, in this order (the columns of a sweep row)."""
 N_METRICS = len(METRICS)
+# where each metric's x channel is in the output of finish_into (y, psi follow)
+M_IAE = METRICS.index("iae_x")
+M_IAE0 = METRICS.index("iae0_x")
+M_ISE = METRICS.index("ise_x")
+M_ITAE = METRICS.index("itae_x")
+M_RMS = METRICS.index("rms_x")
+M_PEAK = METRICS.index("peak_x")
+M_ENERGY = METRICS.index("energy")
+M_SAT = METRICS.index("saturated_x")
+M_Z = METRICS.index("z_final")
 
 
 def new_accumulator(t0: float, applied_index=(-1, -1, -1)) -> np.ndarray:
@@ -104,20 +141,20 @@ def accumulate(acc, t, xp, ref_k, tau_cmd, tau):
     if not first:
         # trapezoid on the interval [t_prev, t], as numpy.trapezoid: d * (y0 + y1) / 2
         d = t - acc[A_TPREV]
-        acc[A_IAE0] += d * (acc[p] + a0) / 2.0
-        acc[A_IAE0 + 1] += d * (acc[p + 1] + a1) / 2.0
-        acc[A_IAE0 + 2] += d * (acc[p + 2] + a2) / 2.0
-        acc[A_ENERGY] += d * (acc[p + 9] + en) / 2.0
+        acc[A_IAE0] += d * (acc[p + P_ABS] + a0) / 2.0
+        acc[A_IAE0 + 1] += d * (acc[p + P_ABS + 1] + a1) / 2.0
+        acc[A_IAE0 + 2] += d * (acc[p + P_ABS + 2] + a2) / 2.0
+        acc[A_ENERGY] += d * (acc[p + P_TAU2] + en) / 2.0
         if inside and acc[A_NWIN] > 0.0:
-            acc[A_IAE] += d * (acc[p] + a0) / 2.0
-            acc[A_IAE + 1] += d * (acc[p + 1] + a1) / 2.0
-            acc[A_IAE + 2] += d * (acc[p + 2] + a2) / 2.0
-            acc[A_ISE] += d * (acc[p + 3] + e0 * e0) / 2.0
-            acc[A_ISE + 1] += d * (acc[p + 4] + e1 * e1) / 2.0
-            acc[A_ISE + 2] += d * (acc[p + 5] + e2 * e2) / 2.0
-            acc[A_ITAE] += d * (acc[p + 6] + t * a0) / 2.0
-            acc[A_ITAE + 1] += d * (acc[p + 7] + t * a1) / 2.0
-            acc[A_ITAE + 2] += d * (acc[p + 8] + t * a2) / 2.0
+            acc[A_IAE] += d * (acc[p + P_ABS] + a0) / 2.0
+            acc[A_IAE + 1] += d * (acc[p + P_ABS + 1] + a1) / 2.0
+            acc[A_IAE + 2] += d * (acc[p + P_ABS + 2] + a2) / 2.0
+            acc[A_ISE] += d * (acc[p + P_E2] + e0 * e0) / 2.0
+            acc[A_ISE + 1] += d * (acc[p + P_E2 + 1] + e1 * e1) / 2.0
+            acc[A_ISE + 2] += d * (acc[p + P_E2 + 2] + e2 * e2) / 2.0
+            acc[A_ITAE] += d * (acc[p + P_TABS] + t * a0) / 2.0
+            acc[A_ITAE + 1] += d * (acc[p + P_TABS + 1] + t * a1) / 2.0
+            acc[A_ITAE + 2] += d * (acc[p + P_TABS + 2] + t * a2) / 2.0
     if inside:
         if acc[A_NWIN] == 0.0:
             acc[A_TWIN0] = t
@@ -128,10 +165,13 @@ def accumulate(acc, t, xp, ref_k, tau_cmd, tau):
     for i in range(3):
         if abs(tau_cmd[i] - tau[i]) > SAT_TOL:  # the command beyond its limit, eq. (2)
             acc[A_SAT + i] += 1.0
-    acc[p], acc[p + 1], acc[p + 2] = a0, a1, a2
-    acc[p + 3], acc[p + 4], acc[p + 5] = e0 * e0, e1 * e1, e2 * e2
-    acc[p + 6], acc[p + 7], acc[p + 8] = t * a0, t * a1, t * a2
-    acc[p + 9] = en
+    q = p + P_ABS
+    acc[q], acc[q + 1], acc[q + 2] = a0, a1, a2
+    q = p + P_E2
+    acc[q], acc[q + 1], acc[q + 2] = e0 * e0, e1 * e1, e2 * e2
+    q = p + P_TABS
+    acc[q], acc[q + 1], acc[q + 2] = t * a0, t * a1, t * a2
+    acc[p + P_TAU2] = en
     acc[A_ELAST], acc[A_ELAST + 1], acc[A_ELAST + 2] = e0, e1, e2
     acc[A_N] += 1.0
     acc[A_TPREV] = t
@@ -153,17 +193,17 @@ def finish_into(acc, out):
     if acc[A_TLAST] > acc[A_T0] and acc[A_NWIN] >= 2.0:
         span = acc[A_TLAST] - acc[A_TWIN0]
         for i in range(3):
-            out[0 + i] = acc[A_IAE + i]
-            out[6 + i] = acc[A_ISE + i]
-            out[9 + i] = acc[A_ITAE + i]
-            out[12 + i] = math.sqrt(acc[A_ISE + i] / span)
-            out[15 + i] = acc[A_PEAK + i]
+            out[M_IAE + i] = acc[A_IAE + i]
+            out[M_ISE + i] = acc[A_ISE + i]
+            out[M_ITAE + i] = acc[A_ITAE + i]
+            out[M_RMS + i] = math.sqrt(acc[A_ISE + i] / span)
+            out[M_PEAK + i] = acc[A_PEAK + i]
     for i in range(3):
-        out[3 + i] = acc[A_IAE0 + i]
-        out[19 + i] = acc[A_SAT + i] / n
-    out[18] = acc[A_ENERGY]
+        out[M_IAE0 + i] = acc[A_IAE0 + i]
+        out[M_SAT + i] = acc[A_SAT + i] / n
+    out[M_ENERGY] = acc[A_ENERGY]
     e0, e1, e2 = acc[A_ELAST], acc[A_ELAST + 1], acc[A_ELAST + 2]
-    out[22] = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
+    out[M_Z] = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
 
 
 def finish(acc: np.ndarray) -> dict:

@@ -19,9 +19,12 @@ on the same grid are evaluated once and shared.
 from __future__ import annotations
 
 import math
+import os
 import threading
 from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -29,11 +32,16 @@ from numba import prange
 
 from .._validation import ConfigError
 from ..controllers.base import check_diag_buffer, diag_buffer
+from ..metrics import summary
+from ..scenarios import Scenario
 from . import inputs
 from .accumulate import METRICS, N_ACC, N_METRICS, accumulate, finish_into, new_accumulator
+from .assemble import build_result
+from .bundles import CORE_RECORDS, Records, check_signature
 from .integrators import _label, named_copy
 from .loop import compiled_loop, stop_message
-from .simulate import build_result
+from .prepare import prepare
+from .simulate import simulate
 
 
 def closed_loop(*args):  # pragma: no cover
@@ -100,13 +108,15 @@ def _case_template(
     xp_i = xp[xp_off[i] : xp_off[i + 1]]
     tau_cmd = np.zeros(3)
     tau = np.zeros(3)
-    meas = np.zeros((2, 3))
+    meas = np.zeros((2, 3))  # as bundles.new_work()
     r0, r1 = rec_off[i], rec_off[i + 1]
     st, k = closed_loop(
         pp[pp_off[i] : pp_off[i + 1]],
         w[w_off[i] : w_off[i + 1]],
+        xp_i,
         p[p_off[i] : p_off[i + 1]],
         x[x_off[i] : x_off[i + 1]],
+        diag_all[i],  # the declared entries, then the sentinel tail (diag_buffer)
         ref_i,
         nz,
         tau_max[i],
@@ -114,12 +124,8 @@ def _case_template(
         control_every[i],
         record_every[i],
         bound[i],
-        0,
-        n + 1,
-        xp_i,
         tau_cmd,
         tau,
-        diag_all[i],  # the declared entries, then the sentinel tail (diag_buffer)
         meas,
         out_eta[r0:r1],
         out_nu[r0:r1],
@@ -128,6 +134,8 @@ def _case_template(
         out_diag[r0:r1],
         out_extra[r0:r1],
         acc[i],
+        0,
+        n + 1,
     )
     if st != 0:
         # the stop sample: the state reached, no input (as the Result's last row)
@@ -141,14 +149,59 @@ def _case_template(
 def _batch_template(order, packed):
     """Every case of ``order``; in the parallel copy each iteration is one thread's case.
 
-    ``packed`` is the tuple of the case function's arguments after ``i`` (:data:`_ARGS`).
+    ``packed`` is the tuple of the case function's arguments after ``i``
+    (:class:`BatchArrays`).
     """
     for j in prange(order.shape[0]):
         run_case(order[j], *packed)
 
 
-_ARGS = _case_template.__code__.co_varnames[1 : _case_template.__code__.co_argcount]
-"""The packed arrays a case reads, by name, in the order of the case function's arguments."""
+class BatchArrays(NamedTuple):
+    """The packed arrays of a group of cases, in the order of the case function's arguments
+    after ``i`` (checked when this module is imported).
+
+    Per-case vectors of different lengths (``pp``, ``w``, ``p``, ``x``, ``xp``, the noise
+    window rows) are packed end to end, case i's at ``v[v_off[i]:v_off[i + 1]]``; ``ref``
+    rows are shared, case i's from ``ref_off[i]``; records of case i are rows
+    ``rec_off[i]:rec_off[i + 1]``; the rest has one entry (or row) per case.
+    """
+
+    pp: np.ndarray
+    pp_off: np.ndarray
+    w: np.ndarray
+    w_off: np.ndarray
+    p: np.ndarray
+    p_off: np.ndarray
+    x: np.ndarray
+    x_off: np.ndarray
+    xp: np.ndarray
+    xp_off: np.ndarray
+    ref: np.ndarray
+    ref_off: np.ndarray
+    noise: np.ndarray
+    noise_off: np.ndarray
+    noise_k0: np.ndarray
+    n_steps: np.ndarray
+    h: np.ndarray
+    control_every: np.ndarray
+    record_every: np.ndarray
+    bound: np.ndarray
+    tau_max: np.ndarray
+    rec_off: np.ndarray
+    out_eta: np.ndarray
+    out_nu: np.ndarray
+    out_tau_cmd: np.ndarray
+    out_tau: np.ndarray
+    out_diag: np.ndarray
+    out_extra: np.ndarray
+    diag_all: np.ndarray
+    acc: np.ndarray
+    status: np.ndarray
+    k_stop: np.ndarray
+    done: np.ndarray
+
+
+check_signature(_case_template, BatchArrays._fields, skip=1)
 
 
 _BATCHES: dict = {}
@@ -219,9 +272,6 @@ def _row(status: str, t_stop: float, message: str, metrics: np.ndarray) -> dict:
     }
 
 
-_RECORDS = ("out_eta", "out_nu", "out_tau_cmd", "out_tau", "out_diag", "out_extra")
-
-
 @dataclass
 class _Packed:
     """A group of cases of one (controller kernel, plant kernel) pair, packed for one call."""
@@ -229,9 +279,7 @@ class _Packed:
     index: list  # positions of the cases in the caller's list
     arrays: dict = field(default_factory=dict)
     grids: list = field(default_factory=list)  # per case: (t_grid, ref) it shares
-    models: list = field(default_factory=list)  # per case: its PlantModel
-    inputs: list = field(default_factory=list)  # per case: its plant input rows w
-    rec_idx: list = field(default_factory=list)  # per case, when recording
+    prepared: list = field(default_factory=list)  # per case: its Prepared run
 
 
 def _offsets(lengths) -> np.ndarray:
@@ -246,8 +294,6 @@ def _noise_windows(scenarios, index, grids, threads: int) -> list:
     jobs = [(scenarios[i], g[0]) for i, g in zip(index, grids, strict=True)]
     noisy = sum(sc.sensor_noise is not None for sc, _ in jobs)
     if threads > 1 and noisy > 1:
-        from concurrent.futures import ThreadPoolExecutor
-
         with ThreadPoolExecutor(max_workers=threads) as pool:
             return list(pool.map(lambda job: inputs.noise_window(*job), jobs))
     return [inputs.noise_window(*job) for job in jobs]
@@ -286,33 +332,31 @@ def _pack(scenarios, index, models, t0s, record: bool, threads: int = 1) -> _Pac
     rec_len = []
     for pos, i in enumerate(index):
         sc = scenarios[i]
-        n, ce = inputs.step_counts(sc)
-        k0, rows = windows[pos]
-        noise0 = rows[0] if (rows.shape[0] and k0 == 0) else np.zeros(6)
-        model = models[i]
-        pp, xp, w = inputs.plant_start(sc, model, n)
-        p, x = inputs.controller_start(sc, xp[0:3], xp[3:6], noise0)
-        pk.models.append(model)
-        pk.inputs.append(w)
-        for name, value in (("pp", pp), ("w", w), ("p", p), ("x", x), ("xp", xp)):
+        pre = prepare(
+            sc, model=models[i], grid=pk.grids[pos], noise=windows[pos], dense_noise=False
+        )
+        pk.prepared.append(pre)
+        plant, ctrl, run = pre.plant, pre.controller, pre.run
+        assert ctrl is not None  # a compiled controller (python_step cases run apart)
+        for name, value in (("pp", plant.pp), ("w", plant.w), ("xp", plant.xp)):
             cols[name].append(value)
-        cols["noise"].append(rows)
-        cols["acc"].append(new_accumulator(t0s[i], inputs.applied_index(model)))
-        scal["noise_k0"].append(k0)
-        scal["n_steps"].append(n)
-        scal["h"].append(sc.time_step)
-        scal["control_every"].append(ce)
+        cols["p"].append(ctrl.p)
+        cols["x"].append(ctrl.x)
+        cols["noise"].append(pre.noise_rows)
+        cols["acc"].append(new_accumulator(t0s[i], pre.model.applied_index()))
+        scal["noise_k0"].append(pre.noise_k0)
+        scal["n_steps"].append(pre.n)
+        scal["h"].append(run.h)
+        scal["control_every"].append(run.control_every)
         if record:
-            ri = inputs.record_steps(n, sc.record_every)
-            pk.rec_idx.append(ri)
-            scal["record_every"].append(sc.record_every)
-            rec_len.append(ri.size)
+            scal["record_every"].append(run.record_every)
+            rec_len.append(pre.rec_idx.size)
         else:
             # nothing kept but step 0 and the last step (two rows, never read)
-            scal["record_every"].append(n + 1)
+            scal["record_every"].append(pre.n + 1)
             rec_len.append(2)
-        scal["bound"].append(sc.divergence_bound)
-        scal["tau_max"].append(np.asarray(sc.tau_max, dtype=np.float64))
+        scal["bound"].append(run.bound)
+        scal["tau_max"].append(run.tau_max)
     a = pk.arrays
     for name in ("pp", "p", "x", "xp", "w", "noise"):
         a[name] = np.ascontiguousarray(np.concatenate(cols[name]))
@@ -327,7 +371,7 @@ def _pack(scenarios, index, models, t0s, record: bool, threads: int = 1) -> _Pac
     a["acc"] = np.array(cols["acc"]).reshape(-1, N_ACC)
     a["rec_off"] = rec_off = _offsets(rec_len)
     n_rec = int(rec_off[-1])
-    for name in ("out_eta", "out_nu", "out_tau_cmd", "out_tau"):
+    for name in CORE_RECORDS:
         a[name] = np.empty((n_rec, 3))
     first = scenarios[index[0]]  # one layout per pack (see _group_key)
     n_diag = first.controller.n_diagnostics
@@ -348,7 +392,7 @@ def _run_packed(
     # longest cases first, so the last cases to start are short ones (less idle tail)
     order = np.argsort(-a["n_steps"], kind="stable").astype(np.int64)
     fn = compiled_batch(*kernels, parallel=threads > 1)
-    args = (order, tuple(a[k] for k in _ARGS))
+    args = (order, tuple(a[k] for k in BatchArrays._fields))
     error: list = []
 
     def call():
@@ -439,8 +483,6 @@ def simulate_batch(
         On an empty list, a bad ``threads`` or ``t0``, or a batch whose records would not
         fit in half the memory, before anything runs.
     """
-    from ..scenarios import Scenario
-
     scenarios = list(scenarios)
     if not scenarios:
         raise ConfigError("scenarios: expected at least one scenario")
@@ -500,12 +542,9 @@ def simulate_batch(
             finish_into(a["acc"][j], metrics[i])
             if record:
                 r0, r1 = a["rec_off"][j], a["rec_off"][j + 1]
-                t_grid, ref = pk.grids[j]
                 xp = a["xp"][a["xp_off"][j] : a["xp_off"][j + 1]]
-                out = {name: a[name][r0:r1] for name in _RECORDS}
-                results[i] = build_result(  # type: ignore[index]
-                    sc, pk.models[j], st, k, pk.rec_idx[j], t_grid, ref, pk.inputs[j], xp, out
-                )
+                out = {name: a[name][r0:r1] for name in Records._fields}
+                results[i] = build_result(pk.prepared[j], st, k, xp, out)  # type: ignore[index]
             if on_case is not None:
                 on_case(i, _row(status[i], t_stop[i], message[i], metrics[i]))
 
@@ -520,11 +559,8 @@ def simulate_batch(
 
 def _run_python_case(sc, t0, i, status, message, t_stop, metrics, results, on_case) -> None:
     """A case whose controller steps in Python: simulate() here, metrics from its record."""
-    from .. import metrics as metrics_mod
-    from .simulate import simulate
-
     res = simulate(sc)
-    row = metrics_mod.summary(res, t0)
+    row = summary(res, t0)
     status[i], message[i], t_stop[i] = res.status, res.message, res.t_stop
     metrics[i] = [row[name] for name in METRICS]
     if results is not None:
@@ -536,8 +572,6 @@ def _run_python_case(sc, t0, i, status, message, t_stop, metrics, results, on_ca
 def _check_batch_memory(scenarios, record: bool) -> None:
     """Refuse, before allocating, a batch whose references and records would not fit in
     half the memory (each distinct reference grid counts once)."""
-    import os
-
     need = 0
     grids = set()
     for sc in scenarios:

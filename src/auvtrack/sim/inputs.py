@@ -1,7 +1,5 @@
-"""What the compiled loop reads for one scenario: step counts, grid, reference, noise, x(0).
-
-Shared by :func:`~auvtrack.sim.simulate` and :func:`~auvtrack.sim.simulate_batch`, so a
-case of a batch starts from exactly the numbers a single run starts from.
+"""The pieces :func:`~auvtrack.sim.prepare.prepare` builds a run from: step counts, grid,
+reference, noise, the controller's and the plant's start, each checked.
 """
 
 from __future__ import annotations
@@ -83,29 +81,9 @@ def controller_start(scenario, eta, nu, noise0: np.ndarray):
     return p, x
 
 
-def plant_start(scenario, model, n: int):
-    """The plant's (parameters pp, state xp at t = 0, input rows w), checked.
-
-    ``w`` has one row per step and one more for the environment series of the last
-    record, or a single row when the inputs are constant.
-    """
-    eta = np.array(scenario.initial_position, dtype=np.float64)
-    nu = np.array(scenario.initial_velocity, dtype=np.float64)
-    pp = packed("plant_model.params", model.params, allow_inf=True)  # inf: no rate limit
-    xp = packed("plant_model.initial_state()", model.initial_state(eta, nu))
-    w = np.asarray(model.inputs(scenario.seed).take(n + 1))
-    w_rows = 1 if w.shape[:1] == (1,) else n + 1
-    w = array("plant_model.inputs().take(n + 1)", w, (w_rows, w.shape[-1] if w.ndim == 2 else 0))
-    return pp, xp, w
-
-
-def applied_index(model) -> tuple[int, int, int]:
-    """Per channel, where the applied input is in the plant state (an actuator's state),
-    or -1 where the saturated command acts directly (see :mod:`.accumulate`)."""
-    from ..environment.kernel import E_INVT
-
-    start = model.actuator_index
-    if start is None or model.environment is None or not model.environment.has_actuators:
-        return (-1, -1, -1)
-    lagged = model.params[E_INVT : E_INVT + 3] != 0.0
-    return tuple(start + i if lagged[i] else -1 for i in range(3))  # type: ignore[return-value]
+def input_rows(stream, n: int) -> np.ndarray:
+    """The next ``n`` rows of a plant's input ``stream``, checked: (n, n_w), or a single row
+    when the inputs are constant."""
+    w = np.asarray(stream.take(n))
+    w_rows = 1 if w.shape[:1] == (1,) else n
+    return array("plant_model.inputs().take(n)", w, (w_rows, w.shape[-1] if w.ndim == 2 else 0))

@@ -20,6 +20,7 @@ import math
 
 from ..actuators import saturate
 from .accumulate import accumulate
+from .bundles import LOOP_ARGS, check_signature
 from .integrators import _label, named_copy, rk4_for
 
 STATUS_RUNNING = 0
@@ -42,8 +43,10 @@ def plant_step(pp, w, t, h, xp, tau):  # pragma: no cover
 def _closed_loop_template(
     pp,
     w,
+    xp,
     p,
     x,
+    diag,
     ref,
     noise,
     tau_max,
@@ -51,12 +54,8 @@ def _closed_loop_template(
     control_every,
     record_every,
     bound,
-    k_begin,
-    k_end,
-    xp,
     tau_cmd,
     tau,
-    diag,
     meas,
     out_eta,
     out_nu,
@@ -65,6 +64,8 @@ def _closed_loop_template(
     out_diag,
     out_extra,
     acc,
+    k_begin,
+    k_end,
 ):
     """Run steps k_begin .. k_end - 1; step k samples at t = k h, then integrates.
 
@@ -72,6 +73,9 @@ def _closed_loop_template(
     ``xp[3:6] = nu``, then the plant's own states, recorded in ``out_extra``); ``w``
     its exogenous input rows, one per step (a single row when constant); ``acc`` the
     running metrics vector (summed into only by the accumulating copy).
+
+    The arguments are the bundles of :mod:`auvtrack.sim.bundles`, in the order of
+    :data:`~auvtrack.sim.bundles.LOOP_ARGS` (checked when this module is imported).
 
     Returns ``(status, k)``: status 0 when the chunk finished, else the step where
     the run stopped (1 non-finite, 2 beyond ``bound``).
@@ -124,8 +128,7 @@ def _closed_loop_template(
     return STATUS_RUNNING, k_end
 
 
-LOOP_ARGS = _closed_loop_template.__code__.co_varnames[: _closed_loop_template.__code__.co_argcount]
-"""The loop's argument names in order, for callers that build its arguments by name."""
+check_signature(_closed_loop_template, LOOP_ARGS)
 
 
 def stop_message(status: int, t_stop: float, bound: float) -> str:

@@ -13,11 +13,11 @@ import numpy as np
 from .._validation import ConfigError, array, scalar, steps, vector
 from ..actuators import saturate
 from ..environment import Environment, OceanCurrent, plant_model
-from ..environment.kernel import E_INVT
 from ..scenarios import PAPER_INITIAL_POSITION
 from ..sensors import SensorNoise
 from ..vehicles import Vehicle, paper_auv
 from .integrators import advance_for
+from .prepare import plant_bundle
 
 
 class Plant:
@@ -144,10 +144,11 @@ class Plant:
             if isinstance(self.seed, np.random.Generator)
             else np.random.default_rng(self.seed)
         )
-        self._inputs = self._model.inputs(
-            0 if isinstance(self.seed, np.random.Generator) else self.seed
+        plant, self._inputs = plant_bundle(
+            self._model, eta, nu, 0, 0 if isinstance(self.seed, np.random.Generator) else self.seed
         )
-        self._x = self._model.initial_state(eta, nu)
+        self._pp = plant.pp
+        self._x = plant.xp
         self._eta = self._x[0:3]
         self._nu = self._x[3:6]
         self._tau = np.zeros(3)
@@ -186,13 +187,7 @@ class Plant:
     def tau(self) -> np.ndarray:
         """The applied input now [N, N, N m] (a copy): the last saturated command, or with
         actuator dynamics their state."""
-        model = self._model
-        if model.environment is not None and model.environment.has_actuators:
-            a = model.actuator_index
-            assert a is not None  # the model has actuator states
-            acts = model.params[E_INVT : E_INVT + 3] != 0.0
-            return np.where(acts, self._x[a : a + 3], self._tau)
-        return self._tau.copy()
+        return self._model.applied(self._x, self._tau)
 
     @property
     def tau_cmd(self) -> np.ndarray:
@@ -227,7 +222,7 @@ class Plant:
                 f"step would reach {(self._k + n) * self.time_step:g} s"
             )
         w = np.ascontiguousarray(self._inputs.take(n))
-        self._advance(self._model.params, w, self._k, self.time_step, self._x, self._tau, n)
+        self._advance(self._pp, w, self._k, self.time_step, self._x, self._tau, n)
         self._k += n
         return self.eta, self.nu
 

@@ -17,8 +17,12 @@ import math
 import numpy as np
 
 from ..actuators import saturate
+from ..environment.series import environment_series
+from .assemble import assemble_result
+from .inputs import record_steps
 from .integrators import _label, named_copy, rk4_for
 from .loop import STATUS_NONFINITE
+from .prepare import prepare
 from .result import Result
 
 __all__ = ["simulate_python"]
@@ -29,18 +33,22 @@ def step(pp, w, t, h, xp, tau):  # pragma: no cover - placeholder, rebound per c
     raise RuntimeError("the hold template is not meant to be called directly")
 
 
-def _hold_template(pp, w, xp, tau, h, k0, m, ref, bound, out_eta, out_nu):
+def _hold_template(pp, w, xp, tau, h, k0, m, ref, bound, out_eta, out_nu, out_extra):
     """Record then integrate steps k0 .. k0 + m - 1 with ``tau`` held; (status, k).
 
     ``pp``, ``xp`` and ``w`` are the plant's parameters, state and input rows (one per
-    step, or one when constant), as the compiled loop reads them.
+    step, or one when constant), as the compiled loop reads them; ``out_extra`` receives
+    the plant's own states (after nu).
     """
     has_w = w.shape[0] > 1
+    n_extra = out_extra.shape[1]
     for j in range(m):
         k = k0 + j
         for i in range(3):
             out_eta[k, i] = xp[i]
             out_nu[k, i] = xp[3 + i]
+        for i in range(n_extra):
+            out_extra[k, i] = xp[6 + i]
         step(pp, w[k] if has_w else w[0], k * h, h, xp, tau)
         for i in range(3):
             if not (math.isfinite(xp[i]) and math.isfinite(xp[3 + i])):
@@ -70,35 +78,33 @@ def _hold_for(plant_kernel):
 
 def simulate_python(scenario) -> Result:
     """Run ``scenario`` whose controller has a Python ``step`` (see module docstring)."""
-    from .inputs import record_steps, step_counts
-    from .simulate import assemble_result
-
-    h = scenario.time_step
-    n, every = step_counts(scenario)
-    t_grid = np.arange(n + 1) * h
-    ref = scenario.reference.evaluate(t_grid).stacked()
-    rng = np.random.default_rng(scenario.seed)
-    noise = (
-        np.ascontiguousarray(scenario.sensor_noise.sample(t_grid, rng))
-        if scenario.sensor_noise is not None
-        else np.zeros((n + 1, 6))
-    )
-    model = scenario.plant_model()
-    xp = model.initial_state(scenario.initial_position, scenario.initial_velocity)
+    pre = prepare(scenario)
+    h, n = scenario.time_step, pre.n
+    every = pre.run.control_every
+    ref, noise, model = pre.ref, pre.run.noise, pre.model
+    has_noise = noise.shape[0] > 1
+    pp, w, xp = pre.plant
     eta, nu = xp[0:3], xp[3:6]  # views of the plant state
-    w = np.ascontiguousarray(model.inputs(scenario.seed).take(max(n, 1)))
     hold = _hold_for(model.kernel)
-    tau_max = np.asarray(scenario.tau_max, dtype=np.float64)
+    tau_max = pre.run.tau_max
     ctrl = scenario.controller
     ctrl.reset(eta + noise[0, :3], nu + noise[0, 3:])
     out_eta, out_nu = np.empty((n + 1, 3)), np.empty((n + 1, 3))
     out_cmd, out_tau = np.empty((n + 1, 3)), np.empty((n + 1, 3))
+    out_extra = np.empty((n + 1, xp.shape[0] - 6))
     tau = np.zeros(3)
     status, k_stop = 0, n
     for k in range(0, n + 1, every):
+        r = k if has_noise else 0
         cmd = np.asarray(
             ctrl.step(
-                k * h, eta + noise[k, :3], nu + noise[k, 3:], ref[k, 0:3], ref[k, 3:6], ref[k, 6:9]
+                k * h,
+                eta + noise[r, :3],
+                nu + noise[r, 3:],
+                ref[k, 0:3],
+                ref[k, 3:6],
+                ref[k, 6:9],
+                dt=h * every,  # the compiled loop's controller period
             ),
             dtype=np.float64,
         )
@@ -112,17 +118,30 @@ def simulate_python(scenario) -> Result:
         if m == 0:
             break
         status, k_stop = hold(
-            model.params, w, xp, tau, h, k, m, ref, scenario.divergence_bound, out_eta, out_nu
+            pp, w, xp, tau, h, k, m, ref, pre.run.bound, out_eta, out_nu, out_extra
         )
         if status:
             break
     if status == 0:
-        out_eta[n], out_nu[n] = eta, nu
+        out_eta[n], out_nu[n], out_extra[n] = eta, nu, xp[6:]
         rows, t_stop = n + 1, n * h
     else:
         rows, t_stop = k_stop + 1, k_stop * h
-        out_eta[k_stop], out_nu[k_stop] = eta, nu
+        out_eta[k_stop], out_nu[k_stop], out_extra[k_stop] = eta, nu, xp[6:]
         out_cmd[k_stop] = out_tau[k_stop] = np.nan
     idx = record_steps(rows - 1, scenario.record_every)
-    series = dict(t=t_grid, ref=ref, eta=out_eta, nu=out_nu, tau_cmd=out_cmd, tau=out_tau)
-    return assemble_result(scenario, status, t_stop, **{k: v[idx] for k, v in series.items()})
+    environment, tau_applied = environment_series(
+        model, w, idx, out_eta[idx], out_tau[idx], out_extra[idx]
+    )
+    return assemble_result(
+        scenario,
+        status,
+        t_stop,
+        t=pre.t_grid[idx],
+        ref=ref[idx],
+        eta=out_eta[idx],
+        nu=out_nu[idx],
+        tau_cmd=out_cmd[idx],
+        tau=tau_applied,
+        environment=environment,
+    )
