@@ -7,7 +7,8 @@ Prints:
 - cold: the CPU time [s] of a fresh process with an empty numba cache directory that
   imports auvtrack and runs one short case of a (controller, plant) pair through
   ``simulate()``, through ``simulate_batch(threads=1)`` (the serial copy) and through
-  ``simulate_batch(threads=2)`` (the parallel copy), less the CPU time of the import
+  ``simulate_batch(threads=2)`` (the parallel copy), and through ``simulate()`` with the
+  pair's plant in waves with actuator dynamics, less the CPU time of the import
   alone: the compilation of the pair's kernels, its loop and, for a batch, its case and
   batch functions;
 - warm: best of ``--repeats`` of ``simulate()`` of the paper's run (90 s at 1 ms,
@@ -33,11 +34,19 @@ PAIR = (
     "sc = auvtrack.scenarios.paper(controller={controller!r}, duration=0.05,\n"
     "    current=OceanCurrent(speed=0.2, direction=math.pi / 2))\n"
 )
+ENV_PAIR = PAIR.replace(
+    "current=OceanCurrent(speed=0.2, direction=math.pi / 2))\n",
+    "current=OceanCurrent(speed=0.2, direction=math.pi / 2),\n"
+    "    environment=auvtrack.environment.Environment(\n"
+    "        waves=auvtrack.environment.Waves(significant_height=0.5, peak_period=4.0),\n"
+    "        actuators=auvtrack.actuators.ActuatorDynamics(time_constant=(0.1, 0.1, 0.05))))\n",
+)
 RUNS = {
     "import alone": "import auvtrack\n",
     "simulate()": PAIR + "auvtrack.simulate(sc)\n",
     "simulate_batch serial": PAIR + "auvtrack.simulate_batch([sc], threads=1)\n",
     "simulate_batch parallel": PAIR + "auvtrack.simulate_batch([sc, sc], threads=2)\n",
+    "simulate() waves+actuators": ENV_PAIR + "auvtrack.simulate(sc)\n",
 }
 
 

@@ -13,8 +13,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
+from .._layout import Fields
 from .._validation import ConfigError, choice
+from .effects import Effect
 
 FRAMES = ("body", "inertial")
 
@@ -140,3 +143,52 @@ class DisturbanceSeries:
             "samples": int(self.t.shape[0]),
             "t_span": [float(self.t[0]), float(self.t[-1])],
         }
+
+
+# --- the disturbance as a block of the plant kernel (see .effects) ------------------
+PARAMS = Fields(("inertial", 1))
+"""1.0 when the series is given in the inertial frame."""
+INPUTS = Fields(("force", 3))
+"""[X_d, Y_d, N_d] at the step's midpoint t + h / 2, held over the step (second order)."""
+
+
+class DisturbanceRows:
+    """The input rows of plant steps k0 .. k0 + n - 1: the series at their midpoints."""
+
+    def __init__(self, series: DisturbanceSeries, time_step: float):
+        self.series, self.h = series, float(time_step)
+
+    def rows(self, k0: int, n: int) -> np.ndarray:
+        t = (np.arange(k0, k0 + n, dtype=np.float64) + 0.5) * self.h
+        return self.series.at(t)
+
+
+@njit(cache=True, inline="always")
+def disturbance_force(pp, o, w, q, c, s, x):
+    """The series in the body frame: R(psi)^T [X, Y] when it is inertial, N as it is."""
+    fx, fy = w[q], w[q + 1]
+    if pp[o] != 0.0:
+        fx, fy = c * w[q] + s * w[q + 1], -s * w[q] + c * w[q + 1]  # R(psi)^T
+    return fx, fy, w[q + 2]
+
+
+def disturbance_along(block, rows, eta, nu) -> np.ndarray:
+    """:func:`disturbance_force` in numpy, for the record."""
+    fx, fy = rows[:, 0], rows[:, 1]
+    if block[0] != 0.0:
+        c, s = np.cos(eta[:, 2]), np.sin(eta[:, 2])
+        fx, fy = c * rows[:, 0] + s * rows[:, 1], -s * rows[:, 0] + c * rows[:, 1]
+    return np.stack([fx, fy, rows[:, 2]], axis=-1)
+
+
+EFFECT = Effect(
+    name="disturbance",
+    kind=DisturbanceSeries,
+    params=PARAMS,
+    inputs=INPUTS,
+    pack=lambda d, h: np.array([1.0 if d.inertial else 0.0]),
+    stream=lambda d, h, seed: DisturbanceRows(d, h),
+    force=disturbance_force,
+    force_along=disturbance_along,
+)
+"""The disturbance series as a force effect of the plant kernel."""

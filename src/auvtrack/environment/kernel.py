@@ -1,89 +1,95 @@
-"""The forced plant kernel: a base plant (calm water or a current) plus waves, a disturbance
-series and actuator dynamics, in the (load, rates, project) form of :mod:`auvtrack.sim.integrators`.
+"""The composed plant kernel: a base plant (calm water or a current), any set of force
+effects (:mod:`.effects`) and actuator dynamics, in the (load, rates, project) form of
+:mod:`auvtrack.sim.integrators`.
 
-Layout, on top of the base kernel's:
+Layout, on top of the base kernel's (see :func:`compose_kernel`):
 
-* state: the base state (``[eta, nu]``, or ``[eta, nu, V_c]`` in a current), then the
-  three applied inputs tau_a (the actuator states of
-  :class:`auvtrack.actuators.ActuatorDynamics`), from index ``nb``;
-* parameters: the base's vector padded to ``E0`` (the vehicle's and the current's
-  blocks), then the environment block ``pp[E0:E0 + N_ENV_PARAMS]`` below;
-* inputs: the base's row (one column, the current's noise), then
-  ``[zeta, X_d, Y_d, N_d]`` from ``W0``: the wave elevation [m] and the disturbance
-  series [N, N, N m] sampled at the step's midpoint t + h / 2 and held over the step
-  (the midpoint rule integrates them to second order).
+* state: the base state (``[eta, nu]``, or ``[eta, nu, V_c]`` in a current), then, with
+  actuator dynamics, the three applied inputs tau_a (the actuator states of
+  :class:`auvtrack.actuators.ActuatorDynamics`) from index ``nb``;
+* parameters: the base's vector (the vehicle's block, then the current's), then each
+  effect's block in the order of the registry, then the actuators' block
+  :data:`ACTUATOR_BLOCK`;
+* inputs: the base's column (the current's noise), then each effect's columns.
 
 The vehicle sees the applied input plus the environment force (tau_env enters
 eq. (1) beside tau)::
 
-    tau_env = [K_X cos(b) zeta, K_Y sin(b) zeta, K_N sin(2 b) zeta] + F_d(psi),  b = beta_w - psi
+    tau_env = sum over the effects of force_i(psi, nu, w)
 
-with F_d the series, rotated by R(psi)^T when it is given in the inertial frame; the
-heading of every RK4 stage enters both terms. A channel without actuator dynamics
-(1/T = 0 in the block) passes the saturated command straight through, as eq. (2)
-alone; the others follow ``T tau_a' = sat(tau_cmd) - tau_a`` with the rate clipped.
+summed in the registry's order, with the heading and velocity of every RK4 stage. A
+channel without actuator dynamics (1/T = 0 in the block) passes the saturated command
+straight through, as eq. (2) alone; the others follow ``T tau_a' = sat(tau_cmd) - tau_a``
+with the rate clipped.
+
+numba caches a compiled function by module and name: each composition gets its own
+named copies of the templates below (:func:`auvtrack._jit_copy.named_copy`), whose
+globals bind the base kernel, each effect's force and the constant offsets of its
+blocks, named after the base and the effects it holds.
 """
 
 from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
+from .._jit_copy import named_copy
+from .._layout import Fields
 from ..actuators import lag_rate
-from ..vehicles.dynamics import CALM_WATER_KERNEL, N_VEHICLE_PARAMS
-from .current import CURRENT_KERNEL, N_CURRENT_PARAMS, current_projection
+from ..vehicles.dynamics import CALM_WATER_KERNEL
+from .current import CURRENT_KERNEL, current_projection
 
-# --- the environment block of the plant parameters -----------------------------
-E0 = N_VEHICLE_PARAMS + N_CURRENT_PARAMS  # after the vehicle's and the current's blocks
-E_GAIN = E0  # K_X [N/m], K_Y [N/m], K_N [N m/m]
-E_DIR = E0 + 3  # cos(beta_w), sin(beta_w)
-E_INERTIAL = E0 + 5  # 1.0 when the disturbance series is in the inertial frame
-E_INVT = E0 + 6  # 1/T per channel; 0 = no actuator dynamics (eq. (2) alone)
-E_RATE = E0 + 9  # rate limit R per channel, inf = none
-E_FORCING = E0 + 12  # 1.0 when waves or a disturbance series act (else tau_env = 0)
-N_ENV_PARAMS = 13
-W0 = 1  # first environment column of an input row (after the current's)
-N_INPUTS = 4  # zeta, X_d, Y_d, N_d
+ACTUATOR_BLOCK = Fields(("inv_time_constant", 3), ("rate_limit", 3))
+"""The actuators' block of the plant parameters: 1/T per channel (0: no dynamics, eq. (2)
+alone) and the rate limit R per channel (inf: none)."""
+ACTUATOR_STATES = ("tau_X", "tau_Y", "tau_N")
+"""The actuator states, the applied input per channel [N, N, N m]."""
+A_INVT = ACTUATOR_BLOCK.at("inv_time_constant")
+A_RATE = ACTUATOR_BLOCK.at("rate_limit")
 
 
 @njit(cache=True, inline="always")
-def environment_force(pp, w, psi):
-    """tau_env(psi, w) in the body frame [N, N, N m] (module docstring)."""
-    c = math.cos(psi)
-    s = math.sin(psi)
-    cb = pp[E_DIR] * c + pp[E_DIR + 1] * s  # cos(beta_w - psi)
-    sb = pp[E_DIR + 1] * c - pp[E_DIR] * s  # sin(beta_w - psi)
-    zeta = w[W0]
-    fx, fy = w[W0 + 1], w[W0 + 2]
-    if pp[E_INERTIAL] != 0.0:
-        fx, fy = c * w[W0 + 1] + s * w[W0 + 2], -s * w[W0 + 1] + c * w[W0 + 2]  # R(psi)^T
-    return (
-        pp[E_GAIN] * cb * zeta + fx,
-        pp[E_GAIN + 1] * sb * zeta + fy,
-        pp[E_GAIN + 2] * 2.0 * sb * cb * zeta + w[W0 + 3],
-    )
+def applied(pp, o, i, command, state):
+    """The input channel i acts with: the actuator state, or the command when it has none
+    (``pp[o:]`` the actuators' block)."""
+    return command if pp[o + A_INVT + i] == 0.0 else state
 
 
-@njit(cache=True, inline="always")
-def applied(pp, i, command, state):
-    """The input channel i acts with: the actuator state, or the command when it has none."""
-    return command if pp[E_INVT + i] == 0.0 else state
-
-
-# --- templates, copied per base kernel (the base's functions and NB bound as globals) ---
+# --- templates, copied per composition (functions and offsets bound as globals) -----
 
 
 def _unbound(*args):  # pragma: no cover - placeholder, rebound per copy
-    """Stands for the base kernel's load or rates until ``_forced`` binds them in a copy."""
+    """Stands for a bound function until a named copy binds it."""
     raise RuntimeError("template")
 
 
-base_load = base_rates = _unbound
+base_load = base_rates = prev_force = this_force = total_force = _unbound
 
 
-NB = 6
+@njit(cache=True, inline="always")
+def _no_force(pp, w, c, s, x):
+    """The force of no effect (actuators alone)."""
+    return 0.0, 0.0, 0.0
+
+
+NB = 6  # first actuator state
+AP = 0  # first entry of the actuators' block
+P = 0  # first entry of an effect's parameter block
+Q = 0  # first input column of an effect
+HAS_FORCE = False
+
+
+def _force_first_template(pp, w, c, s, x):
+    """The first effect's force."""
+    return this_force(pp, P, w, Q, c, s, x)
+
+
+def _force_next_template(pp, w, c, s, x):
+    """The forces of the effects before this one, plus this one's."""
+    a0, a1, a2 = prev_force(pp, w, c, s, x)
+    b0, b1, b2 = this_force(pp, P, w, Q, c, s, x)
+    return a0 + b0, a1 + b1, a2 + b2
 
 
 def _load_template(x):
@@ -91,80 +97,114 @@ def _load_template(x):
     return base_load(x) + (x[NB], x[NB + 1], x[NB + 2])
 
 
-def _rates_template(pp, w, t, s, tau):
+def _rates_forced_template(pp, w, t, s, tau):
+    """The base rates with tau + tau_env as the input."""
+    c = math.cos(s[2])
+    sn = math.sin(s[2])
+    e0, e1, e2 = total_force(pp, w, c, sn, s)
+    return base_rates(pp, w, t, s, (tau[0] + e0, tau[1] + e1, tau[2] + e2))
+
+
+def _rates_actuated_template(pp, w, t, s, tau):
     """The base rates with tau_a + tau_env as the input, then the actuators' rates."""
     e0, e1, e2 = 0.0, 0.0, 0.0
-    if pp[E_FORCING] != 0.0:  # actuators alone: no force, skip its trigonometry
-        e0, e1, e2 = environment_force(pp, w, s[2])
+    if HAS_FORCE:  # actuators alone: no force, no trigonometry
+        c = math.cos(s[2])
+        sn = math.sin(s[2])
+        e0, e1, e2 = total_force(pp, w, c, sn, s)
     a0, a1, a2 = s[NB], s[NB + 1], s[NB + 2]
     u = (
-        applied(pp, 0, tau[0], a0) + e0,
-        applied(pp, 1, tau[1], a1) + e1,
-        applied(pp, 2, tau[2], a2) + e2,
+        applied(pp, AP, 0, tau[0], a0) + e0,
+        applied(pp, AP, 1, tau[1], a1) + e1,
+        applied(pp, AP, 2, tau[2], a2) + e2,
     )
     return base_rates(pp, w, t, s, u) + (
-        lag_rate(pp[E_INVT], pp[E_RATE], tau[0], a0),
-        lag_rate(pp[E_INVT + 1], pp[E_RATE + 1], tau[1], a1),
-        lag_rate(pp[E_INVT + 2], pp[E_RATE + 2], tau[2], a2),
+        lag_rate(pp[AP + A_INVT], pp[AP + A_RATE], tau[0], a0),
+        lag_rate(pp[AP + A_INVT + 1], pp[AP + A_RATE + 1], tau[1], a1),
+        lag_rate(pp[AP + A_INVT + 2], pp[AP + A_RATE + 2], tau[2], a2),
     )
 
 
 @njit(cache=True, inline="always")
 def _keep(pp, s):
-    """Projection of the forced calm-water plant: nothing is bounded."""
+    """Projection of a plant in calm water: nothing is bounded."""
     return s
 
 
 @njit(cache=True, inline="always")
 def _current_then_keep(pp, s):
-    """Projection of the forced plant in a current: the current's bounds, actuators as they are."""
+    """Projection in a current with actuators: the current's bounds, actuators as they are."""
     return current_projection(pp, s) + (s[7], s[8], s[9])
 
 
-def _forced(base, nb: int, project, label: str):
-    from ..sim.integrators import named_copy  # here: sim imports this package
-
-    load, rates, _ = base
-    bind = {"base_load": load, "base_rates": rates, "NB": nb}
-    f_load = named_copy(_load_template, f"forced_load_{label}", bind)
-    f_rates = named_copy(_rates_template, f"forced_rates_{label}", bind)
-    return (f_load, f_rates, project)
+_BASES = {"calm": (CALM_WATER_KERNEL, 6), "current": (CURRENT_KERNEL, 7)}
 
 
-_FORCED: dict = {}
+def base_name(base_kernel) -> str:
+    """ "calm" or "current": the base plant a kernel composes over."""
+    for name, (kernel, _) in _BASES.items():
+        if kernel is base_kernel:
+            return name
+    raise ValueError("a plant kernel composes over calm water or a current only")
 
 
-def forced_kernel(base_kernel):
-    """(kernel, nb) of the forced plant over ``base_kernel`` (calm water: state 9; a
-    current: state 10), built once."""
-    if base_kernel is CALM_WATER_KERNEL:
-        key, nb, project = "calm", 6, _keep
-    elif base_kernel is CURRENT_KERNEL:
-        key, nb, project = "current", 7, _current_then_keep
-    else:
-        raise ValueError("a forced kernel exists over calm water and over a current only")
-    if key not in _FORCED:
-        _FORCED[key] = (_forced(base_kernel, nb, project, key), nb)
-    return _FORCED[key]
+_COMPOSED: dict = {}
 
 
-def forces_along(pp: np.ndarray, w: np.ndarray, psi: np.ndarray) -> np.ndarray:
-    """tau_env (n, 3) for input rows ``w`` (n, W0 + N_INPUTS) and headings ``psi`` (n,).
+def compose_kernel(base_kernel, forces, actuators: int | None):
+    """The plant kernel of ``base_kernel`` with ``forces`` and actuator dynamics, built once.
 
-    The formula of :func:`environment_force` in numpy, for recording and plotting.
+    Parameters
+    ----------
+    base_kernel : tuple
+        ``CALM_WATER_KERNEL`` or ``CURRENT_KERNEL``.
+    forces : sequence of (Effect, int, int)
+        Each effect with the offset of its parameter block and of its first input column,
+        in the order their forces add.
+    actuators : int or None
+        Offset of the actuators' block, None without actuator dynamics.
+
+    Returns
+    -------
+    (load, rates, project)
+        The base kernel itself when there is nothing to add.
     """
-    c, s = np.cos(psi), np.sin(psi)
-    cb = pp[E_DIR] * c + pp[E_DIR + 1] * s
-    sb = pp[E_DIR + 1] * c - pp[E_DIR] * s
-    zeta = w[:, W0]
-    fx, fy = w[:, W0 + 1], w[:, W0 + 2]
-    if pp[E_INERTIAL] != 0.0:
-        fx, fy = c * w[:, W0 + 1] + s * w[:, W0 + 2], -s * w[:, W0 + 1] + c * w[:, W0 + 2]
-    return np.stack(
-        [
-            pp[E_GAIN] * cb * zeta + fx,
-            pp[E_GAIN + 1] * sb * zeta + fy,
-            pp[E_GAIN + 2] * 2.0 * sb * cb * zeta + w[:, W0 + 3],
-        ],
-        axis=-1,
-    )
+    base = base_name(base_kernel)
+    forces = tuple(forces)
+    if not forces and actuators is None:
+        return base_kernel
+    key = (base, tuple((e.name, p, q) for e, p, q in forces), actuators)
+    if key not in _COMPOSED:
+        _COMPOSED[key] = _compose(base, forces, actuators)
+    return _COMPOSED[key]
+
+
+def _compose(base: str, forces, actuators):
+    (load, rates, project), nb = _BASES[base]
+    label = "_".join([base, *(e.name for e, _, _ in forces)] + (["act"] if actuators else []))
+    total = None
+    names = []
+    for effect, p, q in forces:
+        names.append(effect.name)
+        bind = {"this_force": effect.force, "P": p, "Q": q}
+        if total is None:
+            total = named_copy(_force_first_template, f"force_{label}__{effect.name}", bind)
+        else:
+            bind["prev_force"] = total
+            stem = "_".join(names)
+            total = named_copy(_force_next_template, f"force_{label}__{stem}", bind)
+    if actuators is None:
+        bind = {"base_rates": rates, "total_force": total}
+        f_rates = named_copy(_rates_forced_template, f"plant_rates_{label}", bind)
+        return (load, f_rates, project)
+    bind = {
+        "base_load": load,
+        "base_rates": rates,
+        "total_force": total if total is not None else _no_force,
+        "HAS_FORCE": total is not None,
+        "NB": nb,
+        "AP": actuators,
+    }
+    f_load = named_copy(_load_template, f"plant_load_{label}", bind)
+    f_rates = named_copy(_rates_actuated_template, f"plant_rates_{label}", bind)
+    return (f_load, f_rates, _keep if base == "calm" else _current_then_keep)

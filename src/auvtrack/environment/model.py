@@ -1,4 +1,5 @@
-"""The environment of one run: waves, a disturbance series and actuator dynamics, together.
+"""The environment of one run: waves, a disturbance series, further force effects (e.g. a
+wind) and actuator dynamics, together.
 
 :class:`Environment` is what :func:`~auvtrack.simulate` and :class:`~auvtrack.Plant`
 hand to the compiled plant step of :mod:`.kernel`: the parameter block, the initial
@@ -8,7 +9,6 @@ run at once and for one control period at a time.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,13 +16,16 @@ import numpy as np
 from .._validation import ConfigError
 from ..actuators import ActuatorDynamics
 from .disturbance import DisturbanceSeries
-from .kernel import E0, N_INPUTS
-from .waves import Waves, elevation_on_grid
+from .effects import Effect
+from .kernel import ACTUATOR_BLOCK
+from .registry import EFFECTS
+from .waves import Waves
 
 
 @dataclass(frozen=True)
 class Environment:
-    """Waves, disturbance series and actuator dynamics of one run; each optional.
+    """Waves, disturbance series, further force effects and actuator dynamics of one run;
+    each optional.
 
     Parameters
     ----------
@@ -30,11 +33,15 @@ class Environment:
     disturbance : DisturbanceSeries, optional
     actuators : ActuatorDynamics, optional
         None (or an ideal one) is eq. (2) alone.
+    effects : tuple, optional
+        Settings of further registered force effects (:data:`.registry.EFFECTS`), e.g. a
+        :class:`~auvtrack.environment.Wind`; at most one of each kind.
     """
 
     waves: Waves | None = None
     disturbance: DisturbanceSeries | None = None
     actuators: ActuatorDynamics | None = None
+    effects: tuple = ()
 
     def __post_init__(self):
         for name, kind in (
@@ -47,15 +54,41 @@ class Environment:
                 raise ConfigError(
                     f"{name}: expected a {kind.__name__} or None, got {type(value).__name__}"
                 )
+        effects = tuple(self.effects) if self.effects is not None else ()
+        kinds = {e.kind: e for e in EFFECTS}
+        seen = {type(v) for v in (self.waves, self.disturbance) if v is not None}
+        for value in effects:
+            if type(value) not in kinds:
+                names = sorted(e.kind.__name__ for e in EFFECTS)
+                raise ConfigError(
+                    f"effects: expected settings of a registered effect ({', '.join(names)}), "
+                    f"got {type(value).__name__}"
+                )
+            if type(value) in seen:
+                raise ConfigError(f"effects: {kinds[type(value)].name} given twice")
+            seen.add(type(value))
+        object.__setattr__(self, "effects", effects)
+
+    def _settings(self, effect: Effect):
+        if effect.kind is Waves:
+            return self.waves
+        if effect.kind is DisturbanceSeries:
+            return self.disturbance
+        return next((v for v in self.effects if type(v) is effect.kind), None)
+
+    def forces(self) -> list[tuple[Effect, object]]:
+        """The active force effects with their settings, in the registry's order."""
+        out = []
+        for effect in EFFECTS:
+            value = self._settings(effect)
+            if value is not None and effect.is_active(value):
+                out.append((effect, value))
+        return out
 
     @property
     def active(self) -> bool:
         """True when anything differs from calm water with eq. (2) alone."""
-        return (
-            self.waves is not None
-            or self.disturbance is not None
-            or (self.actuators is not None and not self.actuators.ideal)
-        )
+        return self.has_forcing or self.has_actuators
 
     @property
     def has_actuators(self) -> bool:
@@ -63,21 +96,35 @@ class Environment:
 
     @property
     def has_forcing(self) -> bool:
-        return self.waves is not None or self.disturbance is not None
+        return bool(self.forces())
+
+    def layout(self, n_base_params: int, n_base_inputs: int):
+        """Where each block goes over a base plant with ``n_base_params`` parameters and
+        ``n_base_inputs`` input columns: ([(effect, settings, p, q)], actuators offset or
+        None, parameters, input columns)."""
+        p, q = n_base_params, n_base_inputs
+        forces = []
+        for effect, value in self.forces():
+            forces.append((effect, value, p, q))
+            p += effect.params.size
+            q += effect.inputs.size
+        act = None
+        if self.has_actuators:
+            act, p = p, p + ACTUATOR_BLOCK.size
+        return forces, act, p, q
 
     def params(self, base_params: np.ndarray, time_step: float) -> np.ndarray:
-        """The plant parameters: the base plant's vector padded to ``E0``, then the block
-        of :mod:`.kernel`."""
-        base = np.zeros(E0)
-        base[: len(base_params)] = base_params
-        gain = np.zeros(3) if self.waves is None else np.asarray(self.waves.gain)
-        direction = 0.0 if self.waves is None else self.waves.direction
-        inertial = 1.0 if (self.disturbance is not None and self.disturbance.inertial) else 0.0
-        act = (self.actuators or ActuatorDynamics()).params(time_step)
-        forcing = 1.0 if self.has_forcing else 0.0
-        return np.concatenate(
-            [base, gain, [math.cos(direction), math.sin(direction), inertial], act, [forcing]]
-        )
+        """The plant parameters: the base plant's, then each active effect's block, then
+        the actuators' block (:mod:`.kernel`)."""
+        parts = [np.asarray(base_params, dtype=np.float64)]
+        for effect, value in self.forces():
+            block = np.asarray(effect.pack(value, time_step), dtype=np.float64)
+            assert block.shape == (effect.params.size,), effect.name  # its declared block
+            parts.append(block)
+        if self.has_actuators:
+            assert self.actuators is not None
+            parts.append(self.actuators.params(time_step))
+        return np.concatenate(parts)
 
     def check(self, duration: float) -> None:
         """ConfigError unless the disturbance series spans the run."""
@@ -87,34 +134,42 @@ class Environment:
     def inputs(self, time_step: float, seed) -> EnvironmentInputs:
         return EnvironmentInputs(self, time_step, seed)
 
+    @property
+    def n_inputs(self) -> int:
+        """Input columns of the active effects."""
+        return sum(effect.inputs.size for effect, _ in self.forces())
+
     def describe(self) -> dict:
-        return {
+        out = {
             "waves": None if self.waves is None else self.waves.describe(),
             "disturbance": None if self.disturbance is None else self.disturbance.describe(),
             "actuators": None if self.actuators is None else self.actuators.describe(),
         }
+        for value in self.effects:
+            out[next(e.name for e in EFFECTS if e.kind is type(value))] = value.describe()
+        return out
 
 
 class EnvironmentInputs:
-    """The exogenous rows ``[zeta, X_d, Y_d, N_d]`` of plant steps, at their midpoints.
+    """The exogenous rows of plant steps: each active effect's columns, in order.
 
-    ``rows(k0, n)`` gives steps k0 .. k0 + n - 1, sampled at (k + 1/2) h; the same
-    numbers whether a run asks for all of them at once or a period at a time.
+    ``rows(k0, n)`` gives steps k0 .. k0 + n - 1; the same numbers whether a run asks
+    for all of them at once or a period at a time (in time order).
     """
 
     def __init__(self, env: Environment, time_step: float, seed):
         self.env = env
         self.h = float(time_step)
-        self._waves = None if env.waves is None else env.waves.components(seed)
+        self._streams = [
+            (effect, effect.stream(value, time_step, seed)) for effect, value in env.forces()
+        ]
+        self.width = sum(effect.inputs.size for effect, _ in self._streams)
 
     def rows(self, k0: int, n: int) -> np.ndarray:
-        t = (np.arange(k0, k0 + n, dtype=np.float64) + 0.5) * self.h
-        out = np.zeros((n, N_INPUTS))
-        if self._waves is not None:
-            omega, amp, phase = self._waves
-            zeta = np.empty(n)
-            elevation_on_grid(omega, amp, phase, self.h, 0.5, k0, zeta)
-            out[:, 0] = zeta
-        if self.env.disturbance is not None:
-            out[:, 1:4] = self.env.disturbance.at(t)
+        out = np.zeros((n, self.width))
+        j = 0
+        for effect, stream in self._streams:
+            width = effect.inputs.size
+            out[:, j : j + width] = np.asarray(stream.rows(k0, n)).reshape(n, width)
+            j += width
         return out

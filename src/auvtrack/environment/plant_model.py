@@ -12,10 +12,11 @@ A :class:`PlantModel` bundles what :func:`~auvtrack.simulate` and
 * the exogenous inputs: a seeded series with one row per plant step (here the
   current's noise), drawn in time order by :meth:`PlantModel.inputs`.
 
-With waves, a disturbance series or actuator dynamics (an :class:`Environment`), the
-kernel is the forced kernel of :mod:`.kernel` over the calm or current kernel: three
-actuator states follow the base state, and the environment's input columns follow
-the current's. The loop and the integrator stay as they are.
+With force effects (waves, a disturbance series, a wind, ...) or actuator dynamics (an
+:class:`Environment`), the kernel is composed over the calm or current kernel
+(:func:`.kernel.compose_kernel`): each effect's parameter block and input columns
+follow the base's, and with actuator dynamics three actuator states follow the base
+state. The loop and the integrator stay as they are.
 """
 
 from __future__ import annotations
@@ -28,8 +29,11 @@ from .._validation import ConfigError, scalar
 from ..vehicles import Vehicle
 from ..vehicles.dynamics import CALM_WATER_KERNEL
 from .current import CURRENT_KERNEL, CurrentNoise, OceanCurrent
-from .kernel import E_INVT, N_INPUTS, W0, forced_kernel
+from .kernel import A_INVT, ACTUATOR_STATES, compose_kernel
 from .model import Environment
+
+BASE_INPUTS = 1
+"""Input columns of the base plant: the current's noise (a zero column in calm water)."""
 
 
 class _NoInputs:
@@ -74,6 +78,12 @@ class PlantModel:
     current : OceanCurrent or None
     time_step : float
         The RK4 step the inputs are scaled for [s].
+    environment : Environment or None
+    force_blocks : tuple of (Effect, int, int)
+        Each active force effect with the offsets of its parameter block and of its
+        first input column.
+    actuator_block : int or None
+        Offset of the actuators' parameter block, None without actuator dynamics.
     """
 
     kernel: tuple
@@ -84,6 +94,8 @@ class PlantModel:
     current: OceanCurrent | None
     time_step: float
     environment: Environment | None = None
+    force_blocks: tuple = ()
+    actuator_block: int | None = None
 
     @property
     def n_state(self) -> int:
@@ -110,15 +122,16 @@ class PlantModel:
     @property
     def n_inputs(self) -> int:
         """Columns of an input row: the current's one, then the environment's."""
-        return W0 + (0 if self.environment is None else N_INPUTS)
+        return BASE_INPUTS + sum(effect.inputs.size for effect, _, _ in self.force_blocks)
 
     def applied_index(self) -> tuple[int, int, int]:
         """Per channel, where the applied input is in the plant state (an actuator's state),
         or -1 where the saturated command of eq. (2) acts directly."""
         start = self.actuator_index
-        if start is None or self.environment is None or not self.environment.has_actuators:
+        if start is None or self.actuator_block is None:
             return (-1, -1, -1)
-        lagged = self.params[E_INVT : E_INVT + 3] != 0.0
+        a = self.actuator_block + A_INVT
+        lagged = self.params[a : a + 3] != 0.0
         return tuple(start + i if lagged[i] else -1 for i in range(3))  # type: ignore[return-value]
 
     def applied(self, x: np.ndarray, tau: np.ndarray) -> np.ndarray:
@@ -133,8 +146,8 @@ class PlantModel:
 
     @property
     def actuator_index(self) -> int | None:
-        """Index of the first actuator state, None without an environment."""
-        return None if self.environment is None else self.n_state - 3
+        """Index of the first actuator state, None without actuator dynamics."""
+        return None if self.actuator_block is None else self.n_state - len(ACTUATOR_STATES)
 
 
 def plant_model(
@@ -149,7 +162,7 @@ def plant_model(
     In calm water the kernel is the vehicle's eq. (1) alone, the paper's arithmetic;
     in a current it is :func:`~auvtrack.environment.current.current_rates` with the
     current's speed as a seventh state. An active ``environment`` (waves, disturbance
-    series, actuator dynamics) wraps either in the forced kernel of :mod:`.kernel`.
+    series, a wind, actuator dynamics) is composed over either (:mod:`.kernel`).
     """
     if not isinstance(vehicle, Vehicle):
         raise ConfigError(f"vehicle: expected a Vehicle, got {type(vehicle).__name__}")
@@ -186,14 +199,18 @@ def plant_model(
         )
     if environment is None or not environment.active:
         return model
-    kernel, _ = forced_kernel(model.kernel)
+    forces, act, _, _ = environment.layout(model.params.shape[0], BASE_INPUTS)
+    blocks = tuple((effect, p, q) for effect, _, p, q in forces)
+    has_act = act is not None
     return PlantModel(
-        kernel=kernel,
+        kernel=compose_kernel(model.kernel, blocks, act),
         params=environment.params(model.params, time_step),
-        state_names=model.state_names + ("tau_X", "tau_Y", "tau_N"),
-        extra_state=np.concatenate([model.extra_state, np.zeros(3)]),
+        state_names=model.state_names + (ACTUATOR_STATES if has_act else ()),
+        extra_state=np.concatenate([model.extra_state, np.zeros(3 if has_act else 0)]),
         vehicle=vehicle,
         current=model.current,
         time_step=time_step,
         environment=environment,
+        force_blocks=blocks,
+        actuator_block=act,
     )

@@ -5,17 +5,19 @@ from __future__ import annotations
 import numpy as np
 
 from .._layout import Fields
-from .kernel import N_INPUTS, W0, forces_along
+from .kernel import ACTUATOR_STATES
+from .plant_model import BASE_INPUTS
+from .registry import EFFECTS
 
 ENVIRONMENT_SERIES = Fields(("nu_c", 3), ("tau_env", 3), ("wave_elevation", 1), ("tau_sat", 3))
 """The environment series a run may record, with their widths (for memory estimates)."""
-MAX_INPUT_COLUMNS = W0 + N_INPUTS
-"""The widest input row of a plant: the current's column, then the environment's."""
-MAX_EXTRA_STATES = 1 + 3
-"""The most states a plant has after nu: the current's speed and three actuator states."""
+MAX_INPUT_COLUMNS = BASE_INPUTS + sum(effect.inputs.size for effect in EFFECTS)
+"""The widest input row of a plant: the current's column, then every effect's."""
+MAX_EXTRA_STATES = 1 + len(ACTUATOR_STATES)
+"""The most states a plant has after nu: the current's speed and the actuator states."""
 
 
-def environment_series(model, w, idx, eta, tau_sat, extra):
+def environment_series(model, w, idx, eta, nu, tau_sat, extra):
     """Named series of what the plant model switched on, and the applied input.
 
     Parameters
@@ -24,6 +26,7 @@ def environment_series(model, w, idx, eta, tau_sat, extra):
     w : (n_steps + 1, n_w) input rows of every step
     idx : (n,) recorded step indices
     eta : (n, 3) recorded pose
+    nu : (n, 3) recorded velocity
     tau_sat : (n, 3) recorded saturated command of eq. (2)
     extra : (n, n_state - 6) recorded plant states after nu
 
@@ -31,14 +34,14 @@ def environment_series(model, w, idx, eta, tau_sat, extra):
     -------
     series : dict
         ``nu_c`` (n, 3) the current in the body frame [m/s, m/s, rad/s] (with a current);
-        ``tau_env`` (n, 3) the body-frame force of waves and disturbance series over
-        step k [N, N, N m] (inputs at the step's midpoint, heading at t_k) and
+        ``tau_env`` (n, 3) the body-frame force of the force effects (waves, disturbance
+        series, wind, ...) over step k [N, N, N m] (the step's inputs, state at t_k) and
         ``wave_elevation`` (n,) [m] (with waves); ``tau_sat`` (n, 3) the saturated
         command that drives the actuators (with actuator dynamics).
     tau : (n, 3)
         The applied input: ``tau_sat``, or the actuator states where they act.
     """
-    out = {}
+    out: dict[str, np.ndarray] = {}
     if model.current is not None:
         cur = model.current
         rel = cur.direction - eta[:, 2]
@@ -49,13 +52,20 @@ def environment_series(model, w, idx, eta, tau_sat, extra):
     env = model.environment
     if env is None:
         return out, tau_sat
-    if env.has_forcing:
+    if model.force_blocks:
         rows = w[idx]
-        out["tau_env"] = forces_along(model.params, rows, eta[:, 2])
-        if env.waves is not None:
-            out["wave_elevation"] = rows[:, 1].copy()
+        total: np.ndarray | None = None
+        for effect, p, q in model.force_blocks:
+            block = model.params[p : p + effect.params.size]
+            cols = rows[:, q : q + effect.inputs.size]
+            f = effect.force_along(block, cols, eta, nu)
+            total = f if total is None else total + f  # summed in the kernel's order
+            if effect.series is not None:
+                out.update(effect.series(cols))
+        assert total is not None  # at least one block
+        out["tau_env"] = total
     if not env.has_actuators:
         return out, tau_sat
     out["tau_sat"] = tau_sat.copy()
-    state = np.concatenate([eta, np.zeros_like(eta), extra], axis=1)  # indices of the state
+    state = np.concatenate([eta, nu, extra], axis=1)
     return out, model.applied(state, tau_sat)

@@ -45,7 +45,9 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from .._layout import Fields
 from .._validation import ConfigError, scalar, vector
+from .effects import Effect
 
 WAVE_STREAM = 2  # spawn key of the waves' generator (the current uses 1)
 
@@ -255,3 +257,61 @@ def elevation_at(omega, amp, phase, t, out):
         for i in range(omega.shape[0]):
             acc += amp[i] * math.cos(omega[i] * tk + phase[i])
         out[k] = acc
+
+
+# --- the waves as a block of the plant kernel (see .effects) ------------------------
+PARAMS = Fields(("gain", 3), ("direction", 2))
+"""K_X [N/m], K_Y [N/m], K_N [N m/m], then cos(beta_w), sin(beta_w)."""
+INPUTS = Fields(("zeta", 1))
+"""The wave elevation [m] at the step's midpoint t + h / 2, held over the step."""
+_DIR = PARAMS.at("direction")
+
+
+class WaveRows:
+    """The input rows of plant steps k0 .. k0 + n - 1: the elevation at their midpoints."""
+
+    def __init__(self, waves: Waves, time_step: float, seed):
+        self.h = float(time_step)
+        self._components = waves.components(seed)
+
+    def rows(self, k0: int, n: int) -> np.ndarray:
+        omega, amp, phase = self._components
+        zeta = np.empty(n)
+        elevation_on_grid(omega, amp, phase, self.h, 0.5, k0, zeta)
+        return zeta.reshape(n, 1)
+
+
+@njit(cache=True, inline="always")
+def wave_force(pp, o, w, q, c, s, x):
+    """[K_X cos(b) zeta, K_Y sin(b) zeta, K_N sin(2 b) zeta], b = beta_w - psi (module doc)."""
+    cb = pp[o + _DIR] * c + pp[o + _DIR + 1] * s  # cos(beta_w - psi)
+    sb = pp[o + _DIR + 1] * c - pp[o + _DIR] * s  # sin(beta_w - psi)
+    zeta = w[q]
+    return (pp[o] * cb * zeta, pp[o + 1] * sb * zeta, pp[o + 2] * 2.0 * sb * cb * zeta)
+
+
+def wave_force_along(block, rows, eta, nu) -> np.ndarray:
+    """:func:`wave_force` in numpy, for the record."""
+    c, s = np.cos(eta[:, 2]), np.sin(eta[:, 2])
+    cb = block[_DIR] * c + block[_DIR + 1] * s
+    sb = block[_DIR + 1] * c - block[_DIR] * s
+    zeta = rows[:, 0]
+    return np.stack(
+        [block[0] * cb * zeta, block[1] * sb * zeta, block[2] * 2.0 * sb * cb * zeta], axis=-1
+    )
+
+
+EFFECT = Effect(
+    name="waves",
+    kind=Waves,
+    params=PARAMS,
+    inputs=INPUTS,
+    pack=lambda wv, h: np.array(
+        [*wv.gain, math.cos(wv.direction), math.sin(wv.direction)], dtype=np.float64
+    ),
+    stream=lambda wv, h, seed: WaveRows(wv, h, seed),
+    force=wave_force,
+    force_along=wave_force_along,
+    series=lambda rows: {"wave_elevation": rows[:, 0].copy()},
+)
+"""The waves as a force effect of the plant kernel."""

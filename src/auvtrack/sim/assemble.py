@@ -60,7 +60,7 @@ def build_result(pre, status, k, xp, out) -> Result:
     d = out["out_diag"][sl]
     diagnostics = {k: d[:, v] for k, v in diagnostic_slices(type(ctrl).diagnostics).items()}
     environment, tau_applied = environment_series(
-        model, w, rec_idx[:rows], out_eta[sl], out["out_tau"][sl], out_extra[sl]
+        model, w, rec_idx[:rows], out_eta[sl], out_nu[sl], out["out_tau"][sl], out_extra[sl]
     )
     return assemble_result(
         scenario,

@@ -26,13 +26,13 @@ imports no particular plant.
 
 from __future__ import annotations
 
-import types
-
-from numba import njit
 from numba import types as nbtypes
 from numba.extending import overload
 
-from .._jit_cache import kernel_tag
+from .._jit_copy import label as _label
+from .._jit_copy import named_copy
+
+__all__ = ["advance_for", "axpy", "named_copy", "rk4_combine", "rk4_for"]
 
 
 def _tuple_impl(name: str, args: str, item: str, count: int):
@@ -104,28 +104,6 @@ def _rk4_template(pp, w, t, h, x, tau):
     s = project(pp, rk4_combine(s, h / 6.0, k1, k2, k3, k4))
     for i in range(len(s)):
         x[i] = s[i]
-
-
-def named_copy(template, name: str, bindings: dict, **jit):
-    """A copy of ``template`` named ``name`` whose globals include ``bindings``, compiled
-    with ``njit(cache=True, **jit)``.
-
-    numba's disk cache is keyed by module and function name, so each copy caches on its own.
-    """
-    glb = dict(template.__globals__)
-    glb.update(bindings)
-    fn = types.FunctionType(template.__code__, glb, name, template.__defaults__)
-    fn.__qualname__ = name
-    fn.__module__ = template.__module__
-    fn.__doc__ = template.__doc__
-    return njit(cache=True, **jit)(fn)
-
-
-def _label(fn) -> str:
-    """module_name of a kernel, plus :func:`~auvtrack._jit_cache.kernel_tag` for a plugin's
-    (so a copy that inlines a kernel from another package is recompiled when it changes)."""
-    py = getattr(fn, "py_func", fn)
-    return f"{py.__module__.replace('.', '_')}_{py.__name__}{kernel_tag(py)}"
 
 
 _STEPS: dict = {}

@@ -131,7 +131,7 @@ def simulate_python(scenario) -> Result:
         out_cmd[k_stop] = out_tau[k_stop] = np.nan
     idx = record_steps(rows - 1, scenario.record_every)
     environment, tau_applied = environment_series(
-        model, w, idx, out_eta[idx], out_tau[idx], out_extra[idx]
+        model, w, idx, out_eta[idx], out_nu[idx], out_tau[idx], out_extra[idx]
     )
     return assemble_result(
         scenario,
