@@ -1,4 +1,5 @@
-"""``[waves]``, ``[disturbance]`` and ``[actuators]``: the plant's environment, and building it.
+"""``[waves]``, ``[disturbance]``, ``[wind]`` and ``[actuators]``: the plant's environment,
+and building it.
 
 Writing a ``[waves]`` or ``[disturbance]`` table switches it on (``enabled`` defaults
 to true there); without the table it is off. See :mod:`auvtrack.environment` and
@@ -20,7 +21,7 @@ import numpy as np
 from pydantic import Field
 
 from .._validation import ConfigError
-from .fields import PosFloat, Vec3NonNeg, _length, _rad, _Section
+from .fields import NonNegFloat, PosFloat, Vec3NonNeg, _length, _rad, _Section
 
 
 class WavesConfig(_Section):
@@ -67,6 +68,25 @@ class ActuatorsConfig(_Section):
     )
 
 
+class WindConfig(_Section):
+    """``[wind]``: a mean wind plus gusts on the above-water hull (Fossen 2021, §10.1)."""
+
+    enabled: bool = Field(False, description="add the wind force (on when [wind] is given)")
+    speed: NonNegFloat = Field(0.0, description="mean wind speed V_w [m/s]")
+    direction_deg: float = Field(
+        0.0, description="direction the wind blows toward, from x toward y [deg]"
+    )
+    gust_std: NonNegFloat = Field(0.0, description="standard deviation of the gusts [m/s]")
+    gust_time_constant: PosFloat = Field(5.0, description="time constant of the gusts [s]")
+    frontal_area: NonNegFloat = Field(1.0, description="frontal projected area A_Fw [m^2]")
+    lateral_area: NonNegFloat = Field(1.0, description="lateral projected area A_Lw [m^2]")
+    length: NonNegFloat = Field(1.0, description="length overall L_oa [m]")
+    coefficients: Vec3NonNeg = Field(
+        [0.7, 0.8, 0.1], description="c_x, c_y, c_n of Fossen's simple wind coefficients"
+    )
+    air_density: PosFloat = Field(1.225, description="air density rho_a [kg/m^3]")
+
+
 def move_tau_max(data: dict) -> dict:
     """Move ``[actuators] tau_max`` to ``[vehicle]``, refusing two different values."""
     act = data.get("actuators")
@@ -88,8 +108,9 @@ def move_tau_max(data: dict) -> dict:
 
 
 def switch_on_given(data: dict) -> dict:
-    """``enabled`` defaults to true in a ``[waves]`` or ``[disturbance]`` table that is given."""
-    for key in ("waves", "disturbance"):
+    """``enabled`` defaults to true in a ``[waves]``, ``[disturbance]`` or ``[wind]`` table
+    that is given."""
+    for key in ("waves", "disturbance", "wind"):
         if isinstance(data.get(key), dict) and "enabled" not in data[key]:
             data = dict(data)
             data[key] = {"enabled": True, **data[key]}
@@ -107,10 +128,15 @@ def resolve_files(data: dict, base: Path) -> dict:
     return data
 
 
-def build_environment(waves: WavesConfig, dist: DisturbanceSeriesConfig, act: ActuatorsConfig):
-    """The :class:`~auvtrack.environment.Environment` of the three tables, or None when idle."""
+def build_environment(
+    waves: WavesConfig,
+    dist: DisturbanceSeriesConfig,
+    act: ActuatorsConfig,
+    wind: WindConfig | None = None,
+):
+    """The :class:`~auvtrack.environment.Environment` of the tables, or None when idle."""
     from ..actuators import ActuatorDynamics
-    from ..environment import DisturbanceSeries, Environment, Waves
+    from ..environment import DisturbanceSeries, Environment, Waves, Wind
 
     w = None
     if waves.enabled:
@@ -133,7 +159,25 @@ def build_environment(waves: WavesConfig, dist: DisturbanceSeriesConfig, act: Ac
         time_constant=np.asarray(act.time_constant, dtype=float),
         rate_limit=np.array([math.inf if r == 0 else r for r in act.rate_limit], dtype=float),
     )
-    env = Environment(waves=w, disturbance=d, actuators=None if a.ideal else a)
+    wd = None
+    if wind is not None and wind.enabled:
+        wd = Wind(
+            speed=wind.speed,
+            direction=_rad(wind.direction_deg),
+            gust_std=wind.gust_std,
+            gust_time_constant=wind.gust_time_constant,
+            frontal_area=wind.frontal_area,
+            lateral_area=wind.lateral_area,
+            length=wind.length,
+            coefficients=tuple(wind.coefficients),
+            air_density=wind.air_density,
+        )
+    env = Environment(
+        waves=w,
+        disturbance=d,
+        actuators=None if a.ideal else a,
+        effects=() if wd is None else (wd,),
+    )
     return env if env.active else None
 
 
@@ -141,6 +185,7 @@ __all__ = [
     "WavesConfig",
     "DisturbanceSeriesConfig",
     "ActuatorsConfig",
+    "WindConfig",
     "build_environment",
     "move_tau_max",
     "switch_on_given",

@@ -12,6 +12,7 @@ from .environment import (
     ActuatorsConfig,
     DisturbanceSeriesConfig,
     WavesConfig,
+    WindConfig,
     move_tau_max,
     switch_on_given,
 )
@@ -103,6 +104,7 @@ class Config(_Section):
     waves: WavesConfig = Field(default_factory=WavesConfig)
     disturbance: DisturbanceSeriesConfig = Field(default_factory=DisturbanceSeriesConfig)
     actuators: ActuatorsConfig = Field(default_factory=ActuatorsConfig)
+    wind: WindConfig = Field(default_factory=WindConfig)
 
     @model_validator(mode="before")
     @classmethod

@@ -64,7 +64,7 @@ def resolved_toml(config: Config) -> str:
     declared = _controller_class(ctrl.kind).options  # every option's comment, declared once
     comments = {o.name: o.comment() for o in declared}
     out += _section_lines("controller", ctrl, {"kind": ctrl.kind, **ctrl.options}, comments) + [""]
-    for title in ("sensor_noise", "metrics", "waves", "disturbance", "actuators"):
+    for title in ("sensor_noise", "metrics", "waves", "disturbance", "actuators", "wind"):
         model = getattr(cfg, title)
         out += _section_lines(title, model, model.model_dump()) + [""]
     return "\n".join(out)

@@ -6,9 +6,9 @@ columns follow the base plant's in this order.
 
 from __future__ import annotations
 
-from . import disturbance, waves
+from . import disturbance, waves, wind
 
-EFFECTS = (waves.EFFECT, disturbance.EFFECT)
+EFFECTS = (waves.EFFECT, disturbance.EFFECT, wind.EFFECT)
 """The registered force effects, in the order their forces add."""
 
 __all__ = ["EFFECTS"]
