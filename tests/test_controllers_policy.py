@@ -1,11 +1,16 @@
+import ast
+import inspect
+
 import numpy as np
 import pytest
 
 import auvtrack
 from auvtrack import ConfigError
 from auvtrack.config import build_scenario, parse_config
-from auvtrack.controllers import CONTROLLERS, PYTHON_CONTROLLERS, PolicyController
+from auvtrack.controllers import CONTROLLERS, PYTHON_CONTROLLERS, PolicyController, policy
+from auvtrack.controllers import observation as low
 from auvtrack.controllers.policy import pd_policy
+from auvtrack.envs import observation as high
 
 
 def test_a_policy_in_simulate_matches_the_environment():
@@ -44,3 +49,13 @@ def test_bad_policies_are_config_errors():
     ctrl = PolicyController(policy=lambda obs: np.zeros(2))
     with pytest.raises(ConfigError, match=r"returned shape \(2,\)"):
         ctrl.step(0.0, [0, 0, 0], [0, 0, 0], [1, 0, 0], [1, 0, 0], [0, 0, 0])
+
+
+def test_the_observation_lives_below_the_environments():
+    """The policy controller's observation is the environment's, defined in controllers
+    (envs re-exports it), so controllers import nothing from envs."""
+    assert high.tracking_observation is low.tracking_observation
+    assert high.OBS_NAMES == low.OBS_NAMES == tuple(high.OBS_NAMES)
+    tree = ast.parse(inspect.getsource(policy))
+    imported = [n.module or "" for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)]
+    assert not any("envs" in m for m in imported), imported

@@ -1,7 +1,7 @@
 """A controller that runs any policy: observation in, normalised force out.
 
 The policy is a callable ``policy(obs) -> a`` with ``obs`` the 12-entry
-observation of the Gymnasium environment (:data:`auvtrack.envs.observation.OBS_NAMES`,
+observation of the Gymnasium environment (:data:`auvtrack.controllers.observation.OBS_NAMES`,
 from the measured eta, nu and the reference at the sample time) and ``a`` (3,)
 a normalised force; the command is ``tau_cmd = a * tau_max`` and eq. (2) clips
 the applied force exactly as in the environment. So a policy trained in
@@ -33,6 +33,7 @@ import numpy as np
 
 from .._validation import ConfigError
 from .base import Controller
+from .observation import tracking_observation
 from .options import TAU_MAX, Option, Options
 
 __all__ = ["PolicyController", "pd_policy", "load_policy"]
@@ -155,8 +156,6 @@ class PolicyController(Controller):
 
     def step(self, t, eta, nu, eta_d, eta_d_dot, eta_d_ddot, *, dt=None) -> np.ndarray:
         """One sample: the policy's normalised action times ``tau_max`` (before eq. 2)."""
-        from ..envs.observation import tracking_observation
-
         if self.state is None:
             self.reset(eta, nu)
         ref = np.concatenate(

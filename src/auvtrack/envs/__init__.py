@@ -28,7 +28,7 @@ if _gym is not None and ENV_ID not in _gym.registry:
 
 def __getattr__(name):
     if name == "TrackingEnv":
-        from .tracking import TrackingEnv
+        from .tracking import TrackingEnv  # here: it needs Gymnasium, an optional extra
 
         return TrackingEnv
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
