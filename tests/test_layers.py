@@ -40,8 +40,9 @@ HEAVY = frozenset(
 )
 """Third-party modules an import inside a function may defer: optional, or slow to import."""
 
-FACES = frozenset({"auvtrack/__init__.py", "auvtrack/cli.py"})
-"""Modules no module of the package imports: the only ones that may defer one of its own."""
+FACES = frozenset({"auvtrack/__init__.py", "auvtrack/cli.py", "auvtrack/envs/__init__.py"})
+"""The only modules that may defer one of the package's own: the two faces nothing imports,
+and the face of ``envs``, whose ``TrackingEnv`` needs Gymnasium (an optional extra)."""
 
 REASON = "# deferred:"
 
@@ -59,15 +60,6 @@ NOT_AT_IMPORT = (
 KNOWN_FOREIGN = {
     # files of other engineers of this session, still to be fixed by them: the lead deletes a
     # line after merging its owner's branch (a line whose file no longer breaks a rule fails)
-    "auvtrack/controllers/policy.py": "prepare",
-    "auvtrack/environment/kernel.py": "prepare",
-    "auvtrack/envs/__init__.py": "prepare",
-    "auvtrack/envs/tracking.py": "prepare",
-    "auvtrack/sim/batch.py": "prepare",
-    "auvtrack/sim/inputs.py": "prepare",
-    "auvtrack/sim/python_loop.py": "prepare",
-    "auvtrack/sim/result.py": "prepare",
-    "auvtrack/sim/simulate.py": "prepare",
 }
 
 

@@ -1,7 +1,7 @@
 """A controller that runs any policy: observation in, normalised force out.
 
 The policy is a callable ``policy(obs) -> a`` with ``obs`` the 12-entry
-observation of the Gymnasium environment (:data:`auvtrack.envs.observation.OBS_NAMES`,
+observation of the Gymnasium environment (:data:`auvtrack.controllers.observation.OBS_NAMES`,
 from the measured eta, nu and the reference at the sample time) and ``a`` (3,)
 a normalised force; the command is ``tau_cmd = a * tau_max`` and eq. (2) clips
 the applied force exactly as in the environment. So a policy trained in
@@ -33,6 +33,7 @@ import numpy as np
 
 from .._validation import ConfigError
 from .base import Controller
+from .observation import tracking_observation
 from .options import TAU_MAX, Option, Options
 
 __all__ = ["PolicyController", "pd_policy", "load_policy"]
@@ -69,7 +70,7 @@ def load_policy(spec):
         if not path.is_file():
             raise ConfigError(f"controller.policy: no such model file {spec!r}")
         try:
-            from stable_baselines3 import PPO
+            from stable_baselines3 import PPO  # deferred: optional extra (auvtrack[rl])
         except ImportError:
             raise ConfigError(
                 "controller.policy: a .zip model needs stable-baselines3 "
@@ -155,8 +156,6 @@ class PolicyController(Controller):
 
     def step(self, t, eta, nu, eta_d, eta_d_dot, eta_d_ddot, *, dt=None) -> np.ndarray:
         """One sample: the policy's normalised action times ``tau_max`` (before eq. 2)."""
-        from ..envs.observation import tracking_observation
-
         if self.state is None:
             self.reset(eta, nu)
         ref = np.concatenate(

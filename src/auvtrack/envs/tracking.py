@@ -337,8 +337,9 @@ class TrackingEnv(gym.Env):
     def render(self):
         if self.render_mode != "rgb_array":
             return None
+        # deferred: matplotlib is slow to import and only rendering needs it
         from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
+        from matplotlib.figure import Figure  # deferred: as above
 
         if self._fig is None:
             self._fig = Figure(figsize=(4, 3), dpi=80)

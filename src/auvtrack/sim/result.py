@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..io import save_mat, save_npz
 from ..signals import CORE, DIAGNOSTICS, ENVIRONMENT, RECORDED, Signal
 
 SERIES = RECORDED
@@ -211,7 +212,7 @@ class Result:
 
     def to_dataframe(self):
         """A pandas DataFrame of :meth:`columns`; ``df.attrs["units"]`` holds :attr:`units`."""
-        import pandas as pd
+        import pandas as pd  # deferred: optional (tests and notebooks), slow to import
 
         df = pd.DataFrame(self.columns())
         df.attrs["units"] = self.units
@@ -227,15 +228,11 @@ class Result:
     def save_npz(self, path) -> Path:
         """Write every series, the diagnostics (as ``diag_<name>``) and the metadata
         (as JSON) to a compressed ``.npz``, atomically."""
-        from ..io import save_npz
-
         return save_npz(path, meta=json.dumps(self.meta()), **self._arrays())  # atomic
 
     def save_mat(self, path) -> Path:
         """Write every series and the diagnostics (as ``diag_<name>``) to a MATLAB
         ``.mat`` file (v5), metadata as a JSON string, atomically."""
-        from ..io import save_mat
-
         data = self._arrays()
         data["status"] = self.status
         data["meta_json"] = json.dumps(self.meta())
