@@ -104,9 +104,13 @@ class Scenario:
             raise ConfigError(
                 f"current: expected an OceanCurrent or None, got {type(self.current).__name__}"
             )
-        if getattr(self.controller, "nominal", None) == "plant":
+        if (
+            getattr(self.controller, "nominal", None) == "plant"
+            and getattr(self.controller, "plant_vehicle", None) is not self.vehicle
+        ):
             # the controller's model is this plant: a bound copy, so the caller's controller
-            # (perhaps in other scenarios) keeps its own binding
+            # (perhaps in other scenarios) keeps its own binding; one bound to this very
+            # vehicle already (config.build binds the controller it made) is used as it is
             ctrl = copy.copy(self.controller)
             ctrl.bind_plant(self.vehicle)
             object.__setattr__(self, "controller", ctrl)

@@ -52,7 +52,7 @@ from .controller import (
 from .current import CurrentConfig, build_current
 from .environment import ActuatorsConfig, DisturbanceSeriesConfig, WavesConfig, build_environment
 from .fields import NonNegFloat, PosFloat, Vec2, Vec3, Vec3NonNeg, Vec3Pos
-from .loading import build_scenario, default_config, load_config, parse_config, read_toml
+from .loading import build, build_scenario, default_config, load_config, parse_config, read_toml
 from .reference import (
     REFERENCE_KINDS,
     CircleConfig,
@@ -96,6 +96,7 @@ __all__ = [
     "MetricsConfig",
     "load_config",
     "parse_config",
+    "build",
     "build_scenario",
     "check_conditions",
     "build_vehicle",

@@ -13,7 +13,7 @@ from ..io import NotReadable, read_regular
 from ..scenarios import Scenario
 from ..sensors import SensorNoise
 from ..sim.simulate import check_run_size
-from .controller import _controller_class, _make_controller, controller_model
+from .controller import _controller_class, _make_controller
 from .current import CurrentConfig, build_current
 from .environment import build_environment, resolve_files
 from .errors import _pydantic_message, _reject_nonfinite
@@ -21,7 +21,7 @@ from .fields import _plain, _rad
 from .limits import MAX_FILE_BYTES
 from .reference import SineConfig, build_reference, resolve_paths, resolve_reference
 from .sections import Config, InitialConfig
-from .vehicle import VehicleConfig, build_vehicle, check_vehicle
+from .vehicle import VehicleConfig, build_vehicle, check_vehicle, preset_for
 
 
 def parse_config(data: dict | None = None) -> Config:
@@ -39,12 +39,14 @@ def parse_config(data: dict | None = None) -> Config:
     if not isinstance(data, dict):
         raise ConfigError(f"config: expected a table, got {type(data).__name__}")
     _reject_nonfinite(data)
+    presets: dict = {}  # each preset this parse reads, built once (vehicle.preset_for)
     try:
-        cfg = Config.model_validate(data)
+        cfg = Config.model_validate(data, context={"presets": presets})
     except ValidationError as exc:
         raise ConfigError(_pydantic_message(exc.errors()[0])) from None
 
-    check_vehicle(cfg.vehicle)
+    # the plant, built once: its check, and what a nominal = "plant" controller is told
+    plant = check_vehicle(cfg.vehicle, preset_for(cfg.vehicle.preset, presets))
     build_current(cfg.current)
     sim = cfg.simulation
     # a countable number of steps that fits in memory, before anything is allocated
@@ -67,7 +69,7 @@ def parse_config(data: dict | None = None) -> Config:
         cfg.vehicle.tau_max,
         cfg.vehicle.mass,
         cfg.vehicle.preset,
-        build_vehicle(cfg.vehicle),
+        plant,
     )
     sample_time = options.get("sample_time")
     if sample_time is not None and sample_time > sim.duration:
@@ -85,7 +87,7 @@ def parse_config(data: dict | None = None) -> Config:
     if cfg.disturbance.enabled:
         # read and check the series now, before any work: one line naming file and line
         build_environment(cfg.waves, cfg.disturbance, cfg.actuators).check(sim.duration)
-    name = sim.name or _default_name(cfg)
+    name = sim.name or _default_name(cfg, presets)
     reference = resolve_reference(cfg.reference, sim.duration)
     return cfg.model_copy(
         update={
@@ -117,10 +119,13 @@ def _resolve_t0(t0: float | None, duration: float, spacing: float) -> float:
     return float(t0)
 
 
-def _default_name(cfg: Config) -> str:
+def _default_name(cfg: Config, presets: dict | None = None) -> str:
+    """The run's label from its settings; ``presets`` is the parse's preset cache (the
+    default vehicle compared against is the paper preset, built no second time)."""
     paper_like = (
         cfg.reference == SineConfig()
-        and cfg.vehicle == VehicleConfig()
+        and cfg.vehicle.preset == "paper"
+        and cfg.vehicle == VehicleConfig.model_validate({}, context={"presets": presets})
         and cfg.initial == InitialConfig()
     )
     base: str = "paper" if paper_like else cfg.reference.kind
@@ -180,8 +185,13 @@ def default_config() -> Config:
     return parse_config({})
 
 
-def build_scenario(config: Config | dict | None = None):
-    """The :class:`~auvtrack.Scenario` described by ``config`` (a Config or a raw dict)."""
+def build(config: Config | dict | None = None) -> Scenario:
+    """The :class:`~auvtrack.Scenario` described by ``config`` (a Config or a raw dict).
+
+    Each object is made once from the resolved spec: one vehicle (its preset built once),
+    one controller from the resolved options, told the plant only when its ``nominal`` is
+    ``"plant"``, one reference, current and environment. A raw dict is parsed first.
+    """
     cfg = parse_config(config) if not isinstance(config, Config) else config
     sim, ini, sn = cfg.simulation, cfg.initial, cfg.sensor_noise
     noise = (
@@ -196,9 +206,13 @@ def build_scenario(config: Config | dict | None = None):
         if sn.enabled
         else None
     )
+    vehicle = build_vehicle(cfg.vehicle)
+    controller = _make_controller(cfg.controller.kind, dict(cfg.controller.options))
+    if getattr(controller, "nominal", None) == "plant":
+        controller.bind_plant(vehicle)  # its own object: the Scenario needs no bound copy
     return Scenario(
-        vehicle=build_vehicle(cfg.vehicle),
-        controller=_make_controller(cfg.controller.kind, dict(cfg.controller.options)),
+        vehicle=vehicle,
+        controller=controller,
         reference=build_reference(cfg.reference),
         duration=sim.duration,
         time_step=sim.time_step,
@@ -212,6 +226,10 @@ def build_scenario(config: Config | dict | None = None):
         divergence_bound=sim.divergence_bound,
         name=sim.name,
     )
+
+
+build_scenario = build
+"""The former name of :func:`build`."""
 
 
 def _resolve_controller(
@@ -239,13 +257,10 @@ def _resolve_controller(
     for opt in options:
         if opt.plant is not None:
             opts.setdefault(opt.name, plant[opt.plant])
-    try:
-        checked = controller_model(kind).model_validate({"kind": kind, **opts})
-    except ValidationError as exc:
-        first = exc.errors()[0]
-        err = {**first, "loc": ("controller", *first["loc"])}
-        raise ConfigError(_pydantic_message(err)) from None
-    ctrl = _make_controller(kind, checked.model_dump(exclude={"kind"}))
+    # one object resolves the options: the constructor checks each one (Option.check, the
+    # same check the [controller] schema's model runs) and its setup applies the
+    # controller's own rules (derived defaults, checks across options)
+    ctrl = _make_controller(kind, opts)
     if vehicle is not None and getattr(ctrl, "nominal", None) == "plant":
         ctrl.bind_plant(vehicle)
     resolved = {k: _plain(v) for k, v in ctrl.settings().items() if v is not None}

@@ -108,6 +108,10 @@ class Config(_Section):
     def _environment_tables(cls, data):
         if isinstance(data, dict):
             data = switch_on_given(move_tau_max(data))
+            if "vehicle" not in data:
+                # validated as a given empty table, not by the default factory, so its
+                # preset comes from the parse's cache (the validation context)
+                data = {**data, "vehicle": {}}
         return data
 
     @model_validator(mode="before")

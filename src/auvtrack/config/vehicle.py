@@ -32,7 +32,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
-from pydantic import Field, model_validator
+from pydantic import Field, ValidationInfo, model_validator
 
 from .._validation import ConfigError
 from ..vehicles import DAMPING_TERMS, DISTURBANCE_TERMS, PRESETS, CrossflowDrag, Vehicle, preset
@@ -53,8 +53,19 @@ else:  # the names of auvtrack.vehicles.PRESETS, checked by pydantic (a run-time
 VEHICLE_PRESETS = PRESETS
 
 
-def _preset_vehicles() -> dict:
-    return {name: (lambda name=name: preset(name)) for name in PRESETS}
+def preset_for(name: str, cache: dict | None = None) -> Vehicle:
+    """The preset ``name``, built once per ``cache`` (one dict per :func:`parse_config`, so a
+    parse builds each preset it reads once and a later build gets a fresh one)."""
+    if cache is None:
+        return preset(name)
+    if name not in cache:
+        cache[name] = preset(name)
+    return cache[name]
+
+
+def _presets_of(info: ValidationInfo) -> dict | None:
+    """The parse's preset cache, passed as pydantic validation context (None outside a parse)."""
+    return info.context.get("presets") if isinstance(info.context, dict) else None
 
 
 class DampingConfig(_Section):
@@ -122,7 +133,7 @@ class VehicleConfig(_Section):
 
     @model_validator(mode="before")
     @classmethod
-    def _fill_from_preset(cls, data):
+    def _fill_from_preset(cls, data, info: ValidationInfo):
         if data is None:
             data = {}
         if not isinstance(data, dict) or data.get("preset", "paper") not in PRESETS:
@@ -130,7 +141,7 @@ class VehicleConfig(_Section):
         for sub in ("damping", "disturbance", "crossflow"):
             if sub in data and not isinstance(data[sub], dict):
                 return data
-        veh = _preset_vehicles()[data.get("preset", "paper")]()
+        veh = preset_for(data.get("preset", "paper"), _presets_of(info))
         given = dict(data)
         out = dict(data)
         for key in _SCALARS:
@@ -141,8 +152,9 @@ class VehicleConfig(_Section):
             damping.setdefault(key, veh.damping[:, :, b].tolist())
         out["damping"] = damping
         dist = dict(given.get("disturbance", {}))
+        basis = np.asarray(veh.disturbance)  # a built Vehicle has it (never None)
         for b, key in enumerate(DISTURBANCE_TERMS):
-            dist.setdefault(key, veh.disturbance[:, b].tolist())
+            dist.setdefault(key, basis[:, b].tolist())
         out["disturbance"] = dist
         if "crossflow" not in given and veh.crossflow is not None:
             cf = veh.crossflow
@@ -170,9 +182,11 @@ class VehicleConfig(_Section):
         return out
 
 
-def check_vehicle(vc: VehicleConfig) -> None:
-    """Build the vehicle of a filled-in ``[vehicle]`` once: ConfigError naming the key when the
-    coefficients are unphysical or ``mass`` disagrees with the rigid body and added mass."""
+def check_vehicle(vc: VehicleConfig, base: Vehicle | None = None) -> Vehicle:
+    """Build the vehicle of a filled-in ``[vehicle]`` once and return it (as
+    :func:`build_vehicle`): ConfigError naming the key when the coefficients are unphysical
+    or ``mass`` disagrees with the rigid body and added mass. ``base`` is the preset
+    ``vc.preset`` when the caller has it already (built anew when not given)."""
     rb = (vc.rigid_body_mass, vc.rigid_body_mass, vc.inertia_z)
     for i in range(3):
         derived = abs(vc.mass[i] - (rb[i] + vc.added_mass[i][i])) <= 1e-12 * abs(vc.mass[i])
@@ -181,7 +195,7 @@ def check_vehicle(vc: VehicleConfig) -> None:
                 f"vehicle.mass[{i}]: must be at least the rigid-body part "
                 f"{rb[i]} (the added mass takes the rest), got {vc.mass[i]}"
             )
-    veh = _build(vc)
+    veh = build_vehicle(vc, base)
     diag = veh.mass
     want = np.asarray(vc.mass, dtype=float)
     bad = np.abs(want - diag) > 1e-12 * np.abs(diag)
@@ -193,6 +207,7 @@ def check_vehicle(vc: VehicleConfig) -> None:
             f"(rigid body {rb} + added_mass[{i}][{i}]); give mass or "
             f"added_mass, got {want[i]}"
         )
+    return veh
 
 
 def _matrix3(value) -> bool:
@@ -205,9 +220,15 @@ def _numbers(value, n: int | None = None) -> bool:
     return isinstance(value, list) and len(value) == n and all(_numbers(v) for v in value)
 
 
-def _build(vc: VehicleConfig):
-    """The Vehicle of a filled-in ``[vehicle]`` (ConfigError naming the key when unphysical)."""
-    base = preset(vc.preset)
+def build_vehicle(vc: VehicleConfig, base: Vehicle | None = None) -> Vehicle:
+    """The plant of ``[vehicle]``: the preset, with every coefficient the config overrides.
+
+    ``base`` is the preset ``vc.preset`` when the caller has built it already; otherwise it
+    is built here, once. When the config changes nothing, the preset itself is returned.
+    ConfigError naming the key when the coefficients are unphysical.
+    """
+    if base is None:
+        base = preset(vc.preset)
     damping = np.stack(
         [np.asarray(getattr(vc.damping, k), dtype=float) for k in DAMPING_TERMS], axis=-1
     )
@@ -247,17 +268,6 @@ def _build(vc: VehicleConfig):
     )
     same = np.array_equal(veh.params, base.params) and np.array_equal(veh.tau_max, base.tau_max)
     name = vc.name or (base.name if same else f"{base.name}, modified")
+    if same and name == base.name:
+        return base  # the preset as published: its own object
     return veh if name == veh.name else veh.replace(name=name)
-
-
-def build_vehicle(vc: VehicleConfig):
-    """The plant of ``[vehicle]``: the preset, with every coefficient the config overrides."""
-    veh = _build(vc)
-    base = preset(vc.preset)
-    if (
-        veh.name == base.name
-        and np.array_equal(veh.params, base.params)
-        and np.array_equal(veh.tau_max, base.tau_max)
-    ):
-        return base
-    return veh
