@@ -15,34 +15,58 @@ See :class:`auvtrack.environment.OceanCurrent`. The speed's noise is seeded by
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import TYPE_CHECKING
 
-from pydantic import Field
-
+from ..controllers.options import Option, Options
 from ..environment import OceanCurrent
-from .fields import _rad, _Section
-from .limits import MAX_SPEED, HeadingDeg
+from .declared import Declared, section_model
+from .fields import _rad
+from .limits import MAX_HEADING_DEG, MAX_SPEED
 
 MAX_TIME_CONSTANT = 1.0e9
 """Largest Gauss-Markov time constant [s] (beyond it the speed is constant for any run)."""
-CurrentSpeed = Annotated[float, Field(ge=0, le=MAX_SPEED)]
 
 
-class CurrentConfig(_Section):
-    """``[current]``: ocean current (Fossen 2021, §6.7 and §8.3)."""
+def _speed(name: str, default: float, doc: str) -> Option:
+    return Option(name, default, unit="m/s", doc=doc, ge=0, le=MAX_SPEED)
 
-    speed: CurrentSpeed = Field(0.0, description="mean current speed V_c [m/s]")
-    direction_deg: HeadingDeg = Field(
-        0.0, description="direction the water flows toward, from x toward y [deg]"
+
+CURRENT = Options(
+    _speed("speed", 0.0, "mean current speed V_c [m/s]"),
+    Option(
+        "direction_deg",
+        0.0,
+        unit="deg",
+        doc="direction the water flows toward, from x toward y [deg]",
+        ge=-MAX_HEADING_DEG,
+        le=MAX_HEADING_DEG,
+    ),
+    _speed("speed_std", 0.0, "stationary std of the speed [m/s]; > 0: Gauss-Markov, else constant"),
+    Option(
+        "time_constant",
+        60.0,
+        unit="s",
+        doc="Gauss-Markov time constant T [s]",
+        gt=0,
+        le=MAX_TIME_CONSTANT,
+    ),
+    _speed("min_speed", 0.0, "lower bound of the speed [m/s]"),
+    _speed("max_speed", 5.0, "upper bound of the speed [m/s]"),
+)
+"""The keys of ``[current]``, declared once (schema, resolved TOML, docs)."""
+
+if TYPE_CHECKING:
+
+    class CurrentConfig(Declared):
+        """``[current]``: ocean current (Fossen 2021, §6.7 and §8.3)."""
+
+else:
+    CurrentConfig = section_model(
+        "CurrentConfig",
+        CURRENT,
+        "``[current]``: ocean current (Fossen 2021, §6.7 and §8.3).",
+        __name__,
     )
-    speed_std: CurrentSpeed = Field(
-        0.0, description="stationary std of the speed [m/s]; > 0: Gauss-Markov, else constant"
-    )
-    time_constant: Annotated[float, Field(gt=0, le=MAX_TIME_CONSTANT)] = Field(
-        60.0, description="Gauss-Markov time constant T [s]"
-    )
-    min_speed: CurrentSpeed = Field(0.0, description="lower bound of the speed [m/s]")
-    max_speed: CurrentSpeed = Field(5.0, description="upper bound of the speed [m/s]")
 
 
 def build_current(cc: CurrentConfig):

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import TYPE_CHECKING
 
 from pydantic import Field, field_validator, model_validator
 
+from ..controllers.options import Option, Options
 from ..sensors import HOLD_NAMES
 from .controller import ControllerConfig
 from .current import CurrentConfig
+from .declared import Declared, section_model
 from .environment import (
     ActuatorsConfig,
     DisturbanceSeriesConfig,
@@ -17,32 +19,105 @@ from .environment import (
     switch_on_given,
 )
 from .fields import NonNegFloat, PosFloat, Vec2, Vec3, Vec3NonNeg, Vec3Pos, _length, _Section  # noqa: F401
-from .limits import MIN_TIME_STEP, HeadingDeg, NoiseStd3, Seed, TimeStep
+from .limits import MAX_HEADING_DEG, MAX_SEED, MIN_TIME_STEP, NoiseStd3, _at_least
 from .reference import ReferenceConfig, SineConfig
 from .vehicle import VehicleConfig
 
+SIMULATION = Options(
+    Option(
+        "duration",
+        90.0,
+        unit="s",
+        doc="simulated time [s]; a multiple of time_step",
+        gt=0,
+        bounded=False,  # limited by the run's size (check_run_size)
+    ),
+    Option(
+        "time_step",
+        0.001,
+        unit="s",
+        doc="RK4 step of the plant [s]",
+        gt=0,
+        validators=(_at_least(MIN_TIME_STEP, "s"),),
+        bounded=False,  # limited by the run's size (check_run_size)
+    ),
+    Option("seed", 0, doc="seed of every random source", ge=0, le=MAX_SEED),
+    Option(
+        "record_every",
+        1,
+        doc="keep every n-th step in the result",
+        ge=1,
+        bounded=False,  # a stride past the run's end keeps its first sample only
+    ),
+    Option(
+        "divergence_bound",
+        1.0e3,
+        unit="m, m/s",
+        doc="stop as diverged when a position error [m] or velocity exceeds it",
+        gt=0,
+        bounded=False,  # a threshold, not an amount: any positive value is one
+    ),
+    Option("name", "", doc="label of the run; empty = derived from the settings", allow_empty=True),
+)
+"""The keys of ``[simulation]``, declared once (schema, resolved TOML, docs)."""
 
-class SimulationConfig(_Section):
-    """``[simulation]``: timing, seed and stop rule of one run."""
+INITIAL = Options(
+    Option("position", [-2.0, 5.0], size=2, unit="m", doc="x(0), y(0) [m]", bounded=False),
+    Option(
+        "heading_deg",
+        -22.5,
+        unit="deg",
+        doc="psi(0) [deg]; paper -pi/8 = -22.5 deg",
+        ge=-MAX_HEADING_DEG,
+        le=MAX_HEADING_DEG,
+    ),
+    Option(
+        "velocity",
+        [0.0, 0.0, 0.0],
+        unit="m/s, m/s, rad/s",
+        doc="u, v [m/s], r [rad/s] at t = 0",
+        bounded=False,
+    ),
+)
+"""The keys of ``[initial]``: eta(0) and nu(0)."""
 
-    duration: PosFloat = Field(90.0, description="simulated time [s]; a multiple of time_step")
-    time_step: TimeStep = Field(0.001, description="RK4 step of the plant [s]")
-    seed: Seed = Field(0, description="seed of every random source")
-    record_every: Annotated[int, Field(ge=1)] = Field(
-        1, description="keep every n-th step in the result"
+METRICS = Options(
+    Option(
+        "t0",
+        None,
+        kind="float",
+        nullable=True,
+        unit="s",
+        doc="IAE start time t0 of eq. (48) [s]; default 10 s, or 0 for a run "
+        "too short to leave two samples after 10 s",
+        ge=0,
+        bounded=False,  # parse_config checks it against simulation.duration
+    ),
+)
+"""The keys of ``[metrics]``."""
+
+if TYPE_CHECKING:
+
+    class SimulationConfig(Declared):
+        """``[simulation]``: timing, seed and stop rule of one run."""
+
+    class InitialConfig(Declared):
+        """``[initial]``: eta(0) and nu(0)."""
+
+    class MetricsConfig(Declared):
+        """``[metrics]``."""
+
+else:
+    SimulationConfig = section_model(
+        "SimulationConfig",
+        SIMULATION,
+        "``[simulation]``: timing, seed and stop rule of one run.",
+        __name__,
     )
-    divergence_bound: PosFloat = Field(
-        1.0e3, description="stop as diverged when a position error [m] or velocity exceeds it"
+    InitialConfig = section_model(
+        "InitialConfig", INITIAL, "``[initial]``: eta(0) and nu(0).", __name__
     )
-    name: str = Field("", description="label of the run; empty = derived from the settings")
-
-
-class InitialConfig(_Section):
-    """``[initial]``: eta(0) and nu(0)."""
-
-    position: Vec2 = Field([-2.0, 5.0], description="x(0), y(0) [m]")
-    heading_deg: HeadingDeg = Field(-22.5, description="psi(0) [deg]; paper -pi/8 = -22.5 deg")
-    velocity: Vec3 = Field([0.0, 0.0, 0.0], description="u, v [m/s], r [rad/s] at t = 0")
+    MetricsConfig = section_model("MetricsConfig", METRICS, "``[metrics]``.", __name__)
 
 
 class SensorNoiseConfig(_Section):
@@ -76,16 +151,6 @@ class SensorNoiseConfig(_Section):
         if v < MIN_TIME_STEP:  # t / hold must stay a countable number of windows
             raise ValueError(f"must be at least {MIN_TIME_STEP:g} s, got {v!r}")
         return float(v)
-
-
-class MetricsConfig(_Section):
-    """``[metrics]``."""
-
-    t0: NonNegFloat | None = Field(
-        None,
-        description="IAE start time t0 of eq. (48) [s]; default 10 s, or 0 for a run "
-        "too short to leave two samples after 10 s",
-    )
 
 
 class Config(_Section):

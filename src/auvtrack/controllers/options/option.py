@@ -68,6 +68,14 @@ class Option:
     plant : {"time_step", "tau_max", "mass", "preset"}, optional
         In a config, the default comes from the plant: ``simulation.time_step``,
         ``vehicle.tau_max``, ``vehicle.mass`` or ``vehicle.preset``.
+    bounded : bool
+        False lets a number leave a bound open: a config key whose range another check
+        limits (a run's duration by the run's size). A controller option is bounded.
+    allow_empty : bool
+        A ``"str"`` option may be ``""`` (a config's name or path left empty).
+    validators : tuple
+        Further validators of a config key's pydantic field, after the bounds (a lower
+        limit with its own message); the config's schema applies them.
     """
 
     name: str
@@ -86,6 +94,9 @@ class Option:
     size: int = 3
     nullable: bool = False
     plant: str | None = None
+    bounded: bool = True
+    allow_empty: bool = False
+    validators: tuple = ()
 
     def __post_init__(self):
         kind = self.kind or self._infer_kind()
@@ -93,7 +104,11 @@ class Option:
         if kind not in KINDS:
             raise ValueError(f"option {self.name}: kind must be one of {KINDS}, got {kind!r}")
         if kind in ("float", "int", "vector"):
-            if (self.gt is None) == (self.ge is None) or (self.lt is None) == (self.le is None):
+            if (self.gt is not None and self.ge is not None) or (
+                self.lt is not None and self.le is not None
+            ):
+                raise ValueError(f"option {self.name}: give at most one bound on each side")
+            if self.bounded and (self.low is None or self.high is None):
                 raise ValueError(
                     f"option {self.name}: give one lower (gt or ge) and one upper (lt or le) bound"
                 )
@@ -141,11 +156,14 @@ class Option:
     def bounds_text(self) -> str:
         """The validity interval, e.g. ``(0, 10000]``; "" for flags and choices."""
         low, high = self.low, self.high
-        if low is None or high is None:  # __post_init__: a numeric option has both
+        if low is None and high is None:  # flags, choices, text (or an unbounded number)
             return ""
         return (
-            ("(" if self.gt is not None else "[") + f"{number_text(low)}, "
-            f"{number_text(high)}" + (")" if self.lt is not None else "]")
+            ("(" if self.gt is not None or low is None else "[")
+            + ("-inf" if low is None else number_text(low))
+            + ", "
+            + ("inf" if high is None else number_text(high))
+            + (")" if self.lt is not None or high is None else "]")
         )
 
     def _bound_error(self, v: float) -> str | None:
@@ -174,8 +192,9 @@ class Option:
                 raise ValueError(f"expected true or false, got {value!r}")
             return bool(value)
         if kind == "str":
-            if not isinstance(value, str) or not value:
-                raise ValueError(f"expected a non-empty string, got {value!r}")
+            if not isinstance(value, str) or not (value or self.allow_empty):
+                what = "a string" if self.allow_empty else "a non-empty string"
+                raise ValueError(f"expected {what}, got {value!r}")
             return value
         if kind == "choice":
             choices = self.choices or ()  # never empty for a choice (__post_init__)

@@ -1,0 +1,131 @@
+"""Config sections declared with Option: the schema, the resolved TOML and the docs' key
+table follow from the declaration, and errors read as before."""
+
+from __future__ import annotations
+
+import re
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from auvtrack import ConfigError
+from auvtrack.config import (
+    Config,
+    CurrentConfig,
+    InitialConfig,
+    MetricsConfig,
+    SimulationConfig,
+    parse_config,
+    resolved_toml,
+)
+from auvtrack.config.declared import Declared, section_keys, section_model
+from auvtrack.controllers.options import Option, Options
+
+ROOT = Path(__file__).resolve().parents[1]
+DECLARED = {
+    "simulation": SimulationConfig,
+    "initial": InitialConfig,
+    "metrics": MetricsConfig,
+    "current": CurrentConfig,
+}
+
+
+def _documented_keys(title: str) -> list[str]:
+    """The dotted keys the configuration page's table lists for ``[title]``."""
+    text = (ROOT / "docs" / "configuration.md").read_text(encoding="utf-8")
+    row = next(line for line in text.splitlines() if line.startswith(f"| `[{title}]` |"))
+    return re.findall(rf"`({re.escape(title)}\.[a-z0-9_]+)`", row)
+
+
+@pytest.mark.parametrize("title", sorted(DECLARED))
+def test_docs_table_lists_the_declared_keys(title):
+    model = DECLARED[title]
+    assert _documented_keys(title) == section_keys(title, model.declaration)
+
+
+@pytest.mark.parametrize("title", sorted(DECLARED))
+def test_model_follows_the_declaration(title):
+    model = DECLARED[title]
+    assert issubclass(model, Declared)
+    assert Config.model_fields[title].annotation is model
+    declared = model.declaration
+    assert list(model.model_fields) == declared.names()
+    for opt in declared:
+        field = model.model_fields[opt.name]
+        assert field.description == opt.doc
+        default = list(opt.default) if opt.kind == "vector" else opt.default
+        assert field.default == default
+
+
+@pytest.mark.parametrize("title", sorted(DECLARED))
+def test_resolved_toml_comments_are_the_declared_docs(title):
+    text = resolved_toml(parse_config({}))
+    section = text.split(f"[{title}]\n", 1)[1].split("\n\n", 1)[0]
+    for opt in DECLARED[title].declaration:
+        assert f"  # {opt.doc}" in next(
+            line for line in section.splitlines() if line.startswith(f"{opt.name} = ")
+        )
+
+
+@pytest.mark.parametrize(
+    ("data", "message"),
+    [
+        ({"simulation": {"duration": 0}}, "simulation.duration: must be positive, got 0"),
+        (
+            {"simulation": {"time_step": 1e-12}},
+            "simulation.time_step: must be at least 1e-09 s, got 1e-12",
+        ),
+        ({"simulation": {"seed": -1}}, "simulation.seed: must be non-negative, got -1"),
+        ({"simulation": {"record_every": 0}}, "simulation.record_every: must be at least 1, got 0"),
+        ({"simulation": {"name": 3}}, "simulation.name: expected a string, got 3"),
+        ({"initial": {"position": [1.0]}}, "initial.position: expected 2 values, got 1"),
+        ({"initial": {"velocity": [0, "a", 0]}}, "initial.velocity[1]: expected a number, got 'a'"),
+        ({"initial": {"heading_deg": 400}}, "initial.heading_deg: must be at most 360, got 400"),
+        ({"metrics": {"t0": -1}}, "metrics.t0: must be non-negative, got -1"),
+        ({"current": {"speed": -0.1}}, "current.speed: must be non-negative, got -0.1"),
+        ({"current": {"time_constant": 0}}, "current.time_constant: must be positive, got 0"),
+        ({"current": {"speeed": 1}}, "current.speeed: unknown key; did you mean 'speed'?"),
+    ],
+)
+def test_errors_name_the_key(data, message):
+    with pytest.raises(ConfigError) as exc:
+        parse_config(data)
+    assert str(exc.value) == message
+
+
+def test_section_model_bounds_each_element_of_a_vector():
+    model = section_model(
+        "ProbeConfig",
+        Options(Option("gain", [1.0, 2.0], size=2, ge=0, le=10, doc="probe gains")),
+        "a probe",
+        __name__,
+    )
+    assert model().gain == [1.0, 2.0]
+    assert model(gain=[3, 4]).gain == [3.0, 4.0]
+    with pytest.raises(ValueError, match="less than or equal to 10"):
+        model(gain=[1.0, 11.0])
+    assert model.model_json_schema()["properties"]["gain"]["description"] == "probe gains"
+
+
+def test_unbounded_needs_saying_so():
+    with pytest.raises(ValueError, match="one lower"):
+        Option("k", 1.0, gt=0)
+    assert Option("k", 1.0, gt=0, bounded=False).bounds_text() == "(0, inf)"
+    assert Option("k", "", allow_empty=True).check("") == ""
+    with pytest.raises(ValueError, match="non-empty"):
+        Option("k", "x").check("")
+
+
+def test_round_trip_of_the_declared_sections():
+    c = parse_config(
+        {
+            "simulation": {"duration": 20.0, "seed": 7, "name": "probe"},
+            "initial": {"position": [1, 2], "velocity": [0.5, 0, 0]},
+            "metrics": {"t0": 2.5},
+            "current": {"speed": 0.2, "direction_deg": 90},
+        }
+    )
+    assert parse_config(tomllib.loads(resolved_toml(c))) == c
+    assert c.initial.position == [1.0, 2.0]
+    assert c.current.speed == 0.2
