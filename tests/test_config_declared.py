@@ -11,11 +11,20 @@ import pytest
 
 from auvtrack import ConfigError
 from auvtrack.config import (
+    REFERENCE_KINDS,
+    ActuatorsConfig,
+    CircleConfig,
     Config,
+    CrossflowConfig,
     CurrentConfig,
+    DisturbanceSeriesConfig,
     InitialConfig,
+    LawnmowerConfig,
+    LineConfig,
     MetricsConfig,
     SimulationConfig,
+    SineConfig,
+    WavesConfig,
     parse_config,
     resolved_toml,
 )
@@ -28,27 +37,50 @@ DECLARED = {
     "initial": InitialConfig,
     "metrics": MetricsConfig,
     "current": CurrentConfig,
+    "vehicle.crossflow": CrossflowConfig,
+    "waves": WavesConfig,
+    "disturbance": DisturbanceSeriesConfig,
+    "actuators": ActuatorsConfig,
 }
+DECLARED_REFERENCES = {
+    "sine": SineConfig,
+    "circle": CircleConfig,
+    "line": LineConfig,
+    "lawnmower": LawnmowerConfig,
+}
+# keys the table lists that the loader moves elsewhere (actuators.tau_max -> vehicle.tau_max)
+MOVED = {"actuators": ["actuators.tau_max"]}
+
+
+def _page() -> list[str]:
+    return (ROOT / "docs" / "configuration.md").read_text(encoding="utf-8").splitlines()
 
 
 def _documented_keys(title: str) -> list[str]:
     """The dotted keys the configuration page's table lists for ``[title]``."""
-    text = (ROOT / "docs" / "configuration.md").read_text(encoding="utf-8")
-    row = next(line for line in text.splitlines() if line.startswith(f"| `[{title}]` |"))
+    row = next(line for line in _page() if line.startswith(f"| `[{title}]` |"))
     return re.findall(rf"`({re.escape(title)}\.[a-z0-9_]+)`", row)
 
 
 @pytest.mark.parametrize("title", sorted(DECLARED))
 def test_docs_table_lists_the_declared_keys(title):
     model = DECLARED[title]
-    assert _documented_keys(title) == section_keys(title, model.declaration)
+    assert _documented_keys(title) == section_keys(title, model.declaration) + MOVED.get(title, [])
 
 
-@pytest.mark.parametrize("title", sorted(DECLARED))
-def test_model_follows_the_declaration(title):
-    model = DECLARED[title]
+@pytest.mark.parametrize("kind", sorted(DECLARED_REFERENCES))
+def test_docs_reference_table_lists_the_declared_keys(kind):
+    model = DECLARED_REFERENCES[kind]
+    assert REFERENCE_KINDS[kind] is model
+    row = next(line for line in _page() if line.startswith(f"| `{kind}` |"))
+    keys_column = row.split(" | ")[2]
+    assert re.findall(r"`([a-z0-9_]+)`", keys_column) == model.declaration.names()[1:]
+    assert model.declaration["kind"].default == kind
+
+
+@pytest.mark.parametrize("model", [*DECLARED.values(), *DECLARED_REFERENCES.values()])
+def test_model_follows_the_declaration(model):
     assert issubclass(model, Declared)
-    assert Config.model_fields[title].annotation is model
     declared = model.declaration
     assert list(model.model_fields) == declared.names()
     for opt in declared:
@@ -56,6 +88,15 @@ def test_model_follows_the_declaration(title):
         assert field.description == opt.doc
         default = list(opt.default) if opt.kind == "vector" else opt.default
         assert field.default == default
+
+
+def test_config_composes_the_declared_models():
+    for title, model in DECLARED.items():
+        if "." not in title:
+            assert Config.model_fields[title].annotation is model
+    assert CrossflowConfig in {
+        f.annotation for f in Config.model_fields["vehicle"].annotation.model_fields.values()
+    }
 
 
 @pytest.mark.parametrize("title", sorted(DECLARED))
@@ -86,6 +127,29 @@ def test_resolved_toml_comments_are_the_declared_docs(title):
         ({"current": {"speed": -0.1}}, "current.speed: must be non-negative, got -0.1"),
         ({"current": {"time_constant": 0}}, "current.time_constant: must be positive, got 0"),
         ({"current": {"speeed": 1}}, "current.speeed: unknown key; did you mean 'speed'?"),
+        ({"waves": {"gamma": 0.5}}, "waves.gamma: must be at least 1.0, got 0.5"),
+        ({"waves": {"gain": [1, -1, 1]}}, "waves.gain[1]: must be non-negative, got -1"),
+        (
+            {"disturbance": {"frame": "ned"}},
+            "disturbance.frame: expected one of 'body' or 'inertial', got 'ned'",
+        ),
+        (
+            {"actuators": {"rate_limit": [0, 0]}},
+            "actuators.rate_limit: expected 3 values, got 2",
+        ),
+        (
+            {"vehicle": {"crossflow": {"strips": 0}}},
+            "vehicle.crossflow.strips: must be at least 1, got 0",
+        ),
+        (
+            {"reference": {"kind": "circle", "radius": 1e-4}},
+            "reference.radius: must be at least 0.001 m, got 0.0001",
+        ),
+        (
+            {"reference": {"kind": "lawnmower", "side": "up"}},
+            "reference.side: expected one of 'left' or 'right', got 'up'",
+        ),
+        ({"reference": {"speed": 0}}, "reference.speed: must be positive, got 0"),
     ],
 )
 def test_errors_name_the_key(data, message):

@@ -14,58 +14,106 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING
 
 import numpy as np
-from pydantic import Field
 
 from .._validation import ConfigError
 from ..actuators import ActuatorDynamics
+from ..controllers.options import Option, Options
 from ..environment import DisturbanceSeries, Environment, Waves
-from .fields import PosFloat, Vec3NonNeg, _length, _rad, _Section
+from .declared import Declared, section_model
+from .fields import _rad
 
 
-class WavesConfig(_Section):
-    """``[waves]``: a JONSWAP-shaped wave-like disturbance force (not a seakeeping model)."""
-
-    enabled: bool = Field(False, description="add the wave force (on when [waves] is given)")
-    significant_height: PosFloat = Field(0.5, description="significant wave height Hs [m]")
-    peak_period: PosFloat = Field(5.0, description="peak period Tp [s]")
-    direction_deg: float = Field(
-        0.0, description="direction the waves travel toward, from x toward y [deg]"
-    )
-    gamma: Annotated[float, Field(ge=1.0)] = Field(
-        3.3, description="JONSWAP peak enhancement (DNV-RP-C205); 1 = Pierson-Moskowitz"
-    )
-    gain: Vec3NonNeg = Field(
-        [10.0, 10.0, 1.0], description="force per metre of elevation K_X, K_Y [N/m], K_N [N m/m]"
-    )
-    n_components: Annotated[int, Field(ge=1)] = Field(100, description="number of sinusoids")
-    min_frequency: PosFloat = Field(0.5, description="lowest frequency / peak frequency")
-    max_frequency: PosFloat = Field(4.0, description="highest frequency / peak frequency")
+def _positive(name: str, default: float, doc: str, unit: str = "") -> Option:
+    return Option(name, default, unit=unit, doc=doc, gt=0, bounded=False)
 
 
-class DisturbanceSeriesConfig(_Section):
-    """``[disturbance]``: a force series [X, Y, N] from a CSV (header, columns t,X,Y,N)."""
+def _per_dof(name: str, doc: str, unit: str) -> Option:
+    return Option(name, [0.0, 0.0, 0.0], unit=unit, doc=doc, ge=0, bounded=False)
 
-    enabled: bool = Field(False, description="apply the series (on when [disturbance] is given)")
-    path: str = Field(
+
+WAVES = Options(
+    Option("enabled", False, doc="add the wave force (on when [waves] is given)"),
+    _positive("significant_height", 0.5, "significant wave height Hs [m]", "m"),
+    _positive("peak_period", 5.0, "peak period Tp [s]", "s"),
+    Option(
+        "direction_deg",
+        0.0,
+        unit="deg",
+        doc="direction the waves travel toward, from x toward y [deg]",
+        bounded=False,  # an angle: any value is a direction
+    ),
+    Option(
+        "gamma",
+        3.3,
+        doc="JONSWAP peak enhancement (DNV-RP-C205); 1 = Pierson-Moskowitz",
+        ge=1.0,
+        bounded=False,
+    ),
+    Option(
+        "gain",
+        [10.0, 10.0, 1.0],
+        unit="N/m, N/m, N m/m",
+        doc="force per metre of elevation K_X, K_Y [N/m], K_N [N m/m]",
+        ge=0,
+        bounded=False,
+    ),
+    Option("n_components", 100, doc="number of sinusoids", ge=1, bounded=False),
+    _positive("min_frequency", 0.5, "lowest frequency / peak frequency"),
+    _positive("max_frequency", 4.0, "highest frequency / peak frequency"),
+)
+"""The keys of ``[waves]``, declared once (schema, resolved TOML, docs)."""
+
+DISTURBANCE = Options(
+    Option("enabled", False, doc="apply the series (on when [disturbance] is given)"),
+    Option(
+        "path",
         "",
-        description="CSV with a header and columns t [s], X [N], Y [N], N [N m]"
+        doc="CSV with a header and columns t [s], X [N], Y [N], N [N m]"
         "; relative to the config file",
+        allow_empty=True,
+    ),
+    Option("frame", "body", choices=("body", "inertial"), doc="frame of X and Y"),
+)
+"""The keys of ``[disturbance]``."""
+
+ACTUATORS = Options(
+    _per_dof("time_constant", "lag T per DOF [s]; 0 = no lag", "s"),
+    _per_dof("rate_limit", "rate limit per DOF [N/s, N/s, N m/s]; 0 = no limit", "N/s, N/s, N m/s"),
+)
+"""The keys of ``[actuators]`` (its ``tau_max`` is resolved into ``[vehicle]``)."""
+
+if TYPE_CHECKING:
+
+    class WavesConfig(Declared):
+        """``[waves]``: a JONSWAP-shaped wave-like disturbance force (not a seakeeping model)."""
+
+    class DisturbanceSeriesConfig(Declared):
+        """``[disturbance]``: a force series [X, Y, N] from a CSV (header, columns t,X,Y,N)."""
+
+    class ActuatorsConfig(Declared):
+        """``[actuators]``: first-order thrust lag and rate limits, beyond eq. (2)."""
+
+else:
+    WavesConfig = section_model(
+        "WavesConfig",
+        WAVES,
+        "``[waves]``: a JONSWAP-shaped wave-like disturbance force (not a seakeeping model).",
+        __name__,
     )
-    frame: Literal["body", "inertial"] = Field("body", description="frame of X and Y")
-
-
-RateLimits = Annotated[list[Annotated[float, Field(ge=0)]], _length(3)]
-
-
-class ActuatorsConfig(_Section):
-    """``[actuators]``: first-order thrust lag and rate limits, beyond eq. (2)."""
-
-    time_constant: Vec3NonNeg = Field([0.0, 0.0, 0.0], description="lag T per DOF [s]; 0 = no lag")
-    rate_limit: RateLimits = Field(
-        [0.0, 0.0, 0.0], description="rate limit per DOF [N/s, N/s, N m/s]; 0 = no limit"
+    DisturbanceSeriesConfig = section_model(
+        "DisturbanceSeriesConfig",
+        DISTURBANCE,
+        "``[disturbance]``: a force series [X, Y, N] from a CSV (header, columns t,X,Y,N).",
+        __name__,
+    )
+    ActuatorsConfig = section_model(
+        "ActuatorsConfig",
+        ACTUATORS,
+        "``[actuators]``: first-order thrust lag and rate limits, beyond eq. (2).",
+        __name__,
     )
 
 

@@ -13,40 +13,136 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Literal
 
 from pydantic import BeforeValidator, Field
 
+from ..controllers.options import Option, Options
 from ..references import make_reference
+from .declared import Declared, section_model
 from .fields import Vec2, _rad, _Section
-from .limits import Amplitude, Count, HeadingDeg, Length, Period, Radius, Speed
+from .limits import (
+    MAX_COUNT,
+    MAX_HEADING_DEG,
+    MAX_LENGTH,
+    MAX_SPEED,
+    MIN_PERIOD,
+    MIN_RADIUS,
+    HeadingDeg,
+    Length,
+    Period,
+    Speed,
+    _at_least,
+)
 
 _KINDS = "sine, circle, line, figure8, lawnmower, waypoints or csv"
 
 
-class SineConfig(_Section):
-    """Paper reference: x_d = speed t, y_d = amplitude sin(t/period), psi_d tangent heading."""
-
-    kind: Literal["sine"] = Field("sine", description="reference type: " + _KINDS)
-    speed: Speed = Field(1.0, description="forward speed along x [m/s]")
-    amplitude: Amplitude = Field(4.0, description="lateral amplitude [m]")
-    period: Period = Field(7.0, description="time constant of the sine [s]")
+def _kind(name: str) -> Option:
+    """The discriminator ``kind = name`` of one reference kind's section."""
+    return Option("kind", name, choices=(name,), doc="reference type: " + _KINDS)
 
 
-class CircleConfig(_Section):
-    """Circle from the origin heading +x."""
-
-    kind: Literal["circle"] = Field("circle", description="reference type: " + _KINDS)
-    radius: Radius = Field(10.0, description="radius [m]")
-    speed: Speed = Field(1.0, description="speed along the circle [m/s]")
+def _speed(doc: str) -> Option:
+    return Option("speed", 1.0, unit="m/s", doc=doc, gt=0, le=MAX_SPEED)
 
 
-class LineConfig(_Section):
-    """Straight line from the origin."""
+def _heading(doc: str) -> Option:
+    return Option("heading_deg", 0.0, unit="deg", doc=doc, ge=-MAX_HEADING_DEG, le=MAX_HEADING_DEG)
 
-    kind: Literal["line"] = Field("line", description="reference type: " + _KINDS)
-    speed: Speed = Field(1.0, description="speed [m/s]")
-    heading_deg: HeadingDeg = Field(0.0, description="direction of the line [deg]")
+
+def _length_key(name: str, default: float, doc: str) -> Option:
+    return Option(name, default, unit="m", doc=doc, gt=0, le=MAX_LENGTH)
+
+
+def _radius(name: str, default: float, doc: str) -> Option:
+    return Option(
+        name,
+        default,
+        unit="m",
+        doc=doc,
+        gt=0,
+        le=MAX_LENGTH,
+        validators=(_at_least(MIN_RADIUS, "m"),),  # the yaw rate is speed / radius
+    )
+
+
+SINE = Options(
+    _kind("sine"),
+    _speed("forward speed along x [m/s]"),
+    Option("amplitude", 4.0, unit="m", doc="lateral amplitude [m]", ge=-MAX_LENGTH, le=MAX_LENGTH),
+    Option(
+        "period",
+        7.0,
+        unit="s",
+        doc="time constant of the sine [s]",
+        gt=0,
+        validators=(_at_least(MIN_PERIOD, "s"),),
+        bounded=False,  # a longer period is a slower, gentler sine
+    ),
+)
+"""The keys of ``[reference] kind = "sine"``, the paper's."""
+
+CIRCLE = Options(
+    _kind("circle"),
+    _radius("radius", 10.0, "radius [m]"),
+    _speed("speed along the circle [m/s]"),
+)
+"""The keys of ``[reference] kind = "circle"``."""
+
+LINE = Options(_kind("line"), _speed("speed [m/s]"), _heading("direction of the line [deg]"))
+"""The keys of ``[reference] kind = "line"``."""
+
+LAWNMOWER = Options(
+    _kind("lawnmower"),
+    _length_key("line_length", 40.0, "length of each survey line [m]"),
+    _length_key("spacing", 10.0, "distance between lines [m], >= 2 turn_radius"),
+    _radius("turn_radius", 5.0, "radius of the turns [m]"),
+    _speed("speed along the path [m/s]"),
+    Option("lines", 4, doc="number of survey lines", ge=1, le=MAX_COUNT),
+    Option("start", [0.0, 0.0], size=2, unit="m", doc="start of the first line [m]", bounded=False),
+    _heading("direction of the first line [deg]"),
+    Option(
+        "side",
+        "left",
+        choices=("left", "right"),
+        doc="side of the first line where the next lines lie",
+    ),
+)
+"""The keys of ``[reference] kind = "lawnmower"``."""
+
+if TYPE_CHECKING:
+
+    class SineConfig(Declared):
+        """Paper reference: x_d = speed t, y_d = amplitude sin(t/period), psi_d tangent
+        heading."""
+
+    class CircleConfig(Declared):
+        """Circle from the origin heading +x."""
+
+    class LineConfig(Declared):
+        """Straight line from the origin."""
+
+    class LawnmowerConfig(Declared):
+        """Survey lines joined by U-turns of ``turn_radius``, at constant speed."""
+
+else:
+    SineConfig = section_model(
+        "SineConfig",
+        SINE,
+        "Paper reference: x_d = speed t, y_d = amplitude sin(t/period), psi_d tangent heading.",
+        __name__,
+    )
+    CircleConfig = section_model(
+        "CircleConfig", CIRCLE, "Circle from the origin heading +x.", __name__
+    )
+    LineConfig = section_model("LineConfig", LINE, "Straight line from the origin.", __name__)
+    LawnmowerConfig = section_model(
+        "LawnmowerConfig",
+        LAWNMOWER,
+        "Survey lines joined by U-turns of ``turn_radius``, at constant speed.",
+        __name__,
+    )
 
 
 class FigureEightConfig(_Section):
@@ -70,22 +166,6 @@ class FigureEightConfig(_Section):
 
     def resolved(self, ref) -> FigureEightConfig:
         return self.model_copy(update={"period": ref.period, "speed": ref.speed})
-
-
-class LawnmowerConfig(_Section):
-    """Survey lines joined by U-turns of ``turn_radius``, at constant speed."""
-
-    kind: Literal["lawnmower"] = Field("lawnmower", description="reference type: " + _KINDS)
-    line_length: Length = Field(40.0, description="length of each survey line [m]")
-    spacing: Length = Field(10.0, description="distance between lines [m], >= 2 turn_radius")
-    turn_radius: Radius = Field(5.0, description="radius of the turns [m]")
-    speed: Speed = Field(1.0, description="speed along the path [m/s]")
-    lines: Count = Field(4, description="number of survey lines")
-    start: Vec2 = Field([0.0, 0.0], description="start of the first line [m]")
-    heading_deg: HeadingDeg = Field(0.0, description="direction of the first line [deg]")
-    side: Literal["left", "right"] = Field(
-        "left", description="side of the first line where the next lines lie"
-    )
 
 
 class WaypointsConfig(_Section):

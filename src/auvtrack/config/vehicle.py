@@ -35,9 +35,11 @@ import numpy as np
 from pydantic import Field, ValidationInfo, model_validator
 
 from .._validation import ConfigError
+from ..controllers.options import Option, Options
 from ..vehicles import DAMPING_TERMS, DISTURBANCE_TERMS, PRESETS, CrossflowDrag, Vehicle, preset
-from .fields import NonNegFloat, PosFloat, Vec3, Vec3NonNeg, Vec3Pos, _length, _Section
-from .limits import Count
+from .declared import Declared, section_model
+from .fields import PosFloat, Vec3, Vec3NonNeg, Vec3Pos, _length, _Section
+from .limits import MAX_COUNT
 
 Mat3 = Annotated[list[Vec3], _length(3)]
 
@@ -100,15 +102,33 @@ class DisturbanceConfig(_Section):
     sin_r: Vec3 = Field(_FROM_PRESET, description="coefficient of sin(r)")
 
 
-class CrossflowConfig(_Section):
-    """``[vehicle.crossflow]``: strip-theory cross-flow drag in sway and yaw."""
+def _hull(name: str, doc: str, unit: str = "m") -> Option:
+    # checked positive when the drag is enabled (build_vehicle); 0 while it is off
+    return Option(name, 0.0, unit=unit, doc=doc, ge=0, bounded=False)
 
-    enabled: bool = Field(False, description="apply the cross-flow drag")
-    length: NonNegFloat = Field(0.0, description="hull length L [m]")
-    draft: NonNegFloat = Field(0.0, description="draft T [m]")
-    drag_coefficient: NonNegFloat = Field(0.0, description="2-D cross-flow drag coefficient C_d")
-    density: PosFloat = Field(1026.0, description="water density [kg/m^3]")
-    strips: Count = Field(20, description="number of strips")
+
+CROSSFLOW = Options(
+    Option("enabled", False, doc="apply the cross-flow drag"),
+    _hull("length", "hull length L [m]"),
+    _hull("draft", "draft T [m]"),
+    _hull("drag_coefficient", "2-D cross-flow drag coefficient C_d", unit=""),
+    Option("density", 1026.0, unit="kg/m^3", doc="water density [kg/m^3]", gt=0, bounded=False),
+    Option("strips", 20, doc="number of strips", ge=1, le=MAX_COUNT),
+)
+"""The keys of ``[vehicle.crossflow]``, declared once (schema, resolved TOML, docs)."""
+
+if TYPE_CHECKING:
+
+    class CrossflowConfig(Declared):
+        """``[vehicle.crossflow]``: strip-theory cross-flow drag in sway and yaw."""
+
+else:
+    CrossflowConfig = section_model(
+        "CrossflowConfig",
+        CROSSFLOW,
+        "``[vehicle.crossflow]``: strip-theory cross-flow drag in sway and yaw.",
+        __name__,
+    )
 
 
 _SCALARS = ("rigid_body_mass", "x_g", "inertia_z")
