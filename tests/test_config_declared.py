@@ -18,6 +18,7 @@ from auvtrack.config import (
     CrossflowConfig,
     CurrentConfig,
     DisturbanceSeriesConfig,
+    FigureEightConfig,
     InitialConfig,
     LawnmowerConfig,
     LineConfig,
@@ -47,6 +48,7 @@ DECLARED_REFERENCES = {
     "circle": CircleConfig,
     "line": LineConfig,
     "lawnmower": LawnmowerConfig,
+    "figure8": FigureEightConfig,
 }
 # keys the table lists that the loader moves elsewhere (actuators.tau_max -> vehicle.tau_max)
 MOVED = {"actuators": ["actuators.tau_max"]}
@@ -150,6 +152,10 @@ def test_resolved_toml_comments_are_the_declared_docs(title):
             "reference.side: expected one of 'left' or 'right', got 'up'",
         ),
         ({"reference": {"speed": 0}}, "reference.speed: must be positive, got 0"),
+        (
+            {"reference": {"kind": "figure8", "period": 1e-4}},
+            "reference.period: must be at least 0.001 s, got 0.0001",
+        ),
     ],
 )
 def test_errors_name_the_key(data, message):
@@ -179,6 +185,14 @@ def test_unbounded_needs_saying_so():
     assert Option("k", "", allow_empty=True).check("") == ""
     with pytest.raises(ValueError, match="non-empty"):
         Option("k", "x").check("")
+
+
+def test_figure_eight_resolves_period_and_speed():
+    c = parse_config({"reference": {"kind": "figure8", "speed": 2.0}})
+    assert isinstance(c.reference, FigureEightConfig)
+    assert c.reference.speed == 2.0
+    assert c.reference.period is not None and c.reference.period > 0
+    assert parse_config(tomllib.loads(resolved_toml(c))) == c
 
 
 def test_round_trip_of_the_declared_sections():

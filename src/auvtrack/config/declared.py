@@ -70,14 +70,17 @@ def _default(opt: Option):
     return list(opt.default) if opt.kind == "vector" else opt.default
 
 
-def section_model(name: str, options: Options, doc: str, module: str) -> Any:
+def section_model(
+    name: str, options: Options, doc: str, module: str, base: type[Declared] = Declared
+) -> Any:
     """The pydantic model of a ``[section]`` declared by ``options``: a subclass of
-    :class:`Declared` (frozen, unknown keys refused, no coercion) called ``name``, to be
-    bound to that name in ``module`` (so it pickles by reference)."""
+    ``base`` (:class:`Declared` or a subclass of it adding methods; frozen, unknown keys
+    refused, no coercion) called ``name``, to be bound to that name in ``module`` (so it
+    pickles by reference)."""
     fields: dict[str, Any] = {
         opt.name: (annotation(opt), Field(_default(opt), description=opt.doc)) for opt in options
     }
-    model = create_model(name, __base__=Declared, __doc__=doc, __module__=module, **fields)
+    model = create_model(name, __base__=base, __doc__=doc, __module__=module, **fields)
     model.declaration = options
     return model
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Literal, Self
 
 from pydantic import BeforeValidator, Field
 
@@ -28,9 +28,6 @@ from .limits import (
     MAX_SPEED,
     MIN_PERIOD,
     MIN_RADIUS,
-    HeadingDeg,
-    Length,
-    Period,
     Speed,
     _at_least,
 )
@@ -145,27 +142,77 @@ else:
     )
 
 
-class FigureEightConfig(_Section):
-    """Figure-eight through ``center`` (lemniscate of Gerono or Bernoulli), heading along it.
+FIGURE_EIGHT = Options(
+    _kind("figure8"),
+    Option(
+        "shape",
+        "gerono",
+        choices=("gerono", "bernoulli"),
+        doc="lemniscate of Gerono or of Bernoulli",
+    ),
+    _length_key("size", 10.0, "half-length of the figure along its axis [m]"),
+    Option(
+        "period",
+        None,
+        kind="float",
+        nullable=True,
+        unit="s",
+        doc="time of one figure [s]",
+        gt=0,
+        validators=(_at_least(MIN_PERIOD, "s"),),
+        bounded=False,  # a longer period is a slower figure
+    ),
+    Option(
+        "speed",
+        None,
+        kind="float",
+        nullable=True,
+        unit="m/s",
+        doc="mean speed, perimeter / period [m/s]; give period or speed",
+        gt=0,
+        le=MAX_SPEED,
+    ),
+    Option(
+        "center",
+        [0.0, 0.0],
+        size=2,
+        unit="m",
+        doc="centre, passed at t = 0 and every period/2 [m]",
+        bounded=False,
+    ),
+    Option(
+        "axis_deg",
+        0.0,
+        unit="deg",
+        doc="direction of the long axis [deg]",
+        ge=-MAX_HEADING_DEG,
+        le=MAX_HEADING_DEG,
+    ),
+)
+"""The keys of ``[reference] kind = "figure8"``."""
 
-    Give ``period`` or ``speed`` (the mean speed, perimeter / period); the resolved config
-    holds both. Neither: speed 1 m/s.
-    """
 
-    kind: Literal["figure8"] = Field("figure8", description="reference type: " + _KINDS)
-    shape: Literal["gerono", "bernoulli"] = Field(
-        "gerono", description="lemniscate of Gerono or of Bernoulli"
-    )
-    size: Length = Field(10.0, description="half-length of the figure along its axis [m]")
-    period: Period | None = Field(None, description="time of one figure [s]")
-    speed: Speed | None = Field(
-        None, description="mean speed, perimeter / period [m/s]; give period or speed"
-    )
-    center: Vec2 = Field([0.0, 0.0], description="centre, passed at t = 0 and every period/2 [m]")
-    axis_deg: HeadingDeg = Field(0.0, description="direction of the long axis [deg]")
-
-    def resolved(self, ref) -> FigureEightConfig:
+class _FigureEight(Declared):
+    def resolved(self, ref) -> Self:
+        """The section with both ``period`` and ``speed``, as the built reference has them."""
         return self.model_copy(update={"period": ref.period, "speed": ref.speed})
+
+
+_FIGURE_EIGHT_DOC = (
+    "Figure-eight through ``center`` (lemniscate of Gerono or Bernoulli), heading along it.\n\n"
+    "Give ``period`` or ``speed`` (the mean speed, perimeter / period); the resolved config\n"
+    "holds both. Neither: speed 1 m/s."
+)
+
+if TYPE_CHECKING:
+
+    class FigureEightConfig(_FigureEight):
+        """Figure-eight through ``center`` (lemniscate of Gerono or Bernoulli)."""
+
+else:
+    FigureEightConfig = section_model(
+        "FigureEightConfig", FIGURE_EIGHT, _FIGURE_EIGHT_DOC, __name__, base=_FigureEight
+    )
 
 
 class WaypointsConfig(_Section):
