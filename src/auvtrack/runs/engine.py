@@ -60,7 +60,7 @@ def config_scenario(payload: dict) -> tuple[Any, float]:
     """(Scenario, metrics t0) of a payload's ``"config"``: the build of a sweep's cases."""
     cfg = parse_config(payload["config"])
     # parse_config has resolved t0 (None in a table means "the paper's rule")
-    return build_scenario(cfg), cfg.metrics.t0  # type: ignore[return-value]
+    return build_scenario(cfg), cfg.metrics.t0
 
 
 def _python_step(scenario) -> bool:
