@@ -34,7 +34,16 @@ the preset's calm-water M, C, D, not the vehicle as the config modifies it (the
 controller's model is not the plant; ``nominal = "plant"`` gives it the plant). The
 resolved ``nominal_inertia`` shows the diag(M_nom) it was told.
 
-``parse_config`` resolves everything: the returned :class:`Config` holds the
+Sections are declared as controller options are, one
+:class:`~auvtrack.controllers.options.Option` per key (:mod:`.declared` makes the pydantic
+model; the resolved TOML's comments and the docs' key tables follow from it): [simulation],
+[initial], [metrics], [current], [waves], [disturbance], [actuators], [vehicle.crossflow]
+and the sine, circle, line, figure8 and lawnmower references. [vehicle] (its coefficients
+default to the preset's), [sensor_noise] (``hold`` is a period or a name), the waypoints
+and csv references are still pydantic models written by hand.
+
+``parse_config`` resolves everything once and :func:`build` makes each object once from
+the result (one vehicle, one controller). The returned :class:`Config` holds the
 vehicle's mass and limits and *every* controller option, so
 ``resolved_toml(config)`` repeats a run exactly and
 ``parse_config(tomllib.loads(resolved_toml(c))) == c``.
