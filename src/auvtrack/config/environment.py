@@ -15,78 +15,143 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING
 
 import numpy as np
-from pydantic import Field
 
 from .._validation import ConfigError
 from ..actuators import ActuatorDynamics
+from ..controllers.options import Option, Options
 from ..environment import DisturbanceSeries, Environment, Waves, Wind
-from .fields import NonNegFloat, PosFloat, Vec3NonNeg, _length, _rad, _Section
+from .declared import Declared, section_model
+from .fields import _rad
 
 
-class WavesConfig(_Section):
-    """``[waves]``: a JONSWAP-shaped wave-like disturbance force (not a seakeeping model)."""
-
-    enabled: bool = Field(False, description="add the wave force (on when [waves] is given)")
-    significant_height: PosFloat = Field(0.5, description="significant wave height Hs [m]")
-    peak_period: PosFloat = Field(5.0, description="peak period Tp [s]")
-    direction_deg: float = Field(
-        0.0, description="direction the waves travel toward, from x toward y [deg]"
-    )
-    gamma: Annotated[float, Field(ge=1.0)] = Field(
-        3.3, description="JONSWAP peak enhancement (DNV-RP-C205); 1 = Pierson-Moskowitz"
-    )
-    gain: Vec3NonNeg = Field(
-        [10.0, 10.0, 1.0], description="force per metre of elevation K_X, K_Y [N/m], K_N [N m/m]"
-    )
-    n_components: Annotated[int, Field(ge=1)] = Field(100, description="number of sinusoids")
-    min_frequency: PosFloat = Field(0.5, description="lowest frequency / peak frequency")
-    max_frequency: PosFloat = Field(4.0, description="highest frequency / peak frequency")
+def _positive(name: str, default: float, doc: str, unit: str = "") -> Option:
+    return Option(name, default, unit=unit, doc=doc, gt=0, bounded=False)
 
 
-class DisturbanceSeriesConfig(_Section):
-    """``[disturbance]``: a force series [X, Y, N] from a CSV (header, columns t,X,Y,N)."""
+def _per_dof(name: str, doc: str, unit: str) -> Option:
+    return Option(name, [0.0, 0.0, 0.0], unit=unit, doc=doc, ge=0, bounded=False)
 
-    enabled: bool = Field(False, description="apply the series (on when [disturbance] is given)")
-    path: str = Field(
+
+WAVES = Options(
+    Option("enabled", False, doc="add the wave force (on when [waves] is given)"),
+    _positive("significant_height", 0.5, "significant wave height Hs [m]", "m"),
+    _positive("peak_period", 5.0, "peak period Tp [s]", "s"),
+    Option(
+        "direction_deg",
+        0.0,
+        unit="deg",
+        doc="direction the waves travel toward, from x toward y [deg]",
+        bounded=False,  # an angle: any value is a direction
+    ),
+    Option(
+        "gamma",
+        3.3,
+        doc="JONSWAP peak enhancement (DNV-RP-C205); 1 = Pierson-Moskowitz",
+        ge=1.0,
+        bounded=False,
+    ),
+    Option(
+        "gain",
+        [10.0, 10.0, 1.0],
+        unit="N/m, N/m, N m/m",
+        doc="force per metre of elevation K_X, K_Y [N/m], K_N [N m/m]",
+        ge=0,
+        bounded=False,
+    ),
+    Option("n_components", 100, doc="number of sinusoids", ge=1, bounded=False),
+    _positive("min_frequency", 0.5, "lowest frequency / peak frequency"),
+    _positive("max_frequency", 4.0, "highest frequency / peak frequency"),
+)
+"""The keys of ``[waves]``, declared once (schema, resolved TOML, docs)."""
+
+DISTURBANCE = Options(
+    Option("enabled", False, doc="apply the series (on when [disturbance] is given)"),
+    Option(
+        "path",
         "",
-        description="CSV with a header and columns t [s], X [N], Y [N], N [N m]"
+        doc="CSV with a header and columns t [s], X [N], Y [N], N [N m]"
         "; relative to the config file",
+        allow_empty=True,
+    ),
+    Option("frame", "body", choices=("body", "inertial"), doc="frame of X and Y"),
+)
+"""The keys of ``[disturbance]``."""
+
+ACTUATORS = Options(
+    _per_dof("time_constant", "lag T per DOF [s]; 0 = no lag", "s"),
+    _per_dof("rate_limit", "rate limit per DOF [N/s, N/s, N m/s]; 0 = no limit", "N/s, N/s, N m/s"),
+)
+"""The keys of ``[actuators]`` (its ``tau_max`` is resolved into ``[vehicle]``)."""
+
+
+def _non_negative(name: str, default, doc: str, unit: str = "") -> Option:
+    return Option(name, default, unit=unit, doc=doc, ge=0, bounded=False)
+
+
+WIND = Options(
+    Option("enabled", False, doc="add the wind force (on when [wind] is given)"),
+    _non_negative("speed", 0.0, "mean wind speed V_w [m/s]", "m/s"),
+    Option(
+        "direction_deg",
+        0.0,
+        unit="deg",
+        doc="direction the wind blows toward, from x toward y [deg]",
+        bounded=False,  # an angle: any value is a direction
+    ),
+    _non_negative("gust_std", 0.0, "standard deviation of the gusts [m/s]", "m/s"),
+    _positive("gust_time_constant", 5.0, "time constant of the gusts [s]", "s"),
+    _non_negative("frontal_area", 1.0, "frontal projected area A_Fw [m^2]", "m^2"),
+    _non_negative("lateral_area", 1.0, "lateral projected area A_Lw [m^2]", "m^2"),
+    _non_negative("length", 1.0, "length overall L_oa [m]", "m"),
+    _non_negative(
+        "coefficients", [0.7, 0.8, 0.1], "c_x, c_y, c_n of Fossen's simple wind coefficients"
+    ),
+    _positive("air_density", 1.225, "air density rho_a [kg/m^3]", "kg/m^3"),
+)
+"""The keys of ``[wind]`` (Fossen 2021, §10.1.1; :mod:`auvtrack.environment.wind`)."""
+
+if TYPE_CHECKING:
+
+    class WavesConfig(Declared):
+        """``[waves]``: a JONSWAP-shaped wave-like disturbance force (not a seakeeping model)."""
+
+    class DisturbanceSeriesConfig(Declared):
+        """``[disturbance]``: a force series [X, Y, N] from a CSV (header, columns t,X,Y,N)."""
+
+    class ActuatorsConfig(Declared):
+        """``[actuators]``: first-order thrust lag and rate limits, beyond eq. (2)."""
+
+    class WindConfig(Declared):
+        """``[wind]``: a mean wind plus gusts on the above-water hull (Fossen 2021, §10.1)."""
+
+else:
+    WavesConfig = section_model(
+        "WavesConfig",
+        WAVES,
+        "``[waves]``: a JONSWAP-shaped wave-like disturbance force (not a seakeeping model).",
+        __name__,
     )
-    frame: Literal["body", "inertial"] = Field("body", description="frame of X and Y")
-
-
-RateLimits = Annotated[list[Annotated[float, Field(ge=0)]], _length(3)]
-
-
-class ActuatorsConfig(_Section):
-    """``[actuators]``: first-order thrust lag and rate limits, beyond eq. (2)."""
-
-    time_constant: Vec3NonNeg = Field([0.0, 0.0, 0.0], description="lag T per DOF [s]; 0 = no lag")
-    rate_limit: RateLimits = Field(
-        [0.0, 0.0, 0.0], description="rate limit per DOF [N/s, N/s, N m/s]; 0 = no limit"
+    DisturbanceSeriesConfig = section_model(
+        "DisturbanceSeriesConfig",
+        DISTURBANCE,
+        "``[disturbance]``: a force series [X, Y, N] from a CSV (header, columns t,X,Y,N).",
+        __name__,
     )
-
-
-class WindConfig(_Section):
-    """``[wind]``: a mean wind plus gusts on the above-water hull (Fossen 2021, §10.1)."""
-
-    enabled: bool = Field(False, description="add the wind force (on when [wind] is given)")
-    speed: NonNegFloat = Field(0.0, description="mean wind speed V_w [m/s]")
-    direction_deg: float = Field(
-        0.0, description="direction the wind blows toward, from x toward y [deg]"
+    ActuatorsConfig = section_model(
+        "ActuatorsConfig",
+        ACTUATORS,
+        "``[actuators]``: first-order thrust lag and rate limits, beyond eq. (2).",
+        __name__,
     )
-    gust_std: NonNegFloat = Field(0.0, description="standard deviation of the gusts [m/s]")
-    gust_time_constant: PosFloat = Field(5.0, description="time constant of the gusts [s]")
-    frontal_area: NonNegFloat = Field(1.0, description="frontal projected area A_Fw [m^2]")
-    lateral_area: NonNegFloat = Field(1.0, description="lateral projected area A_Lw [m^2]")
-    length: NonNegFloat = Field(1.0, description="length overall L_oa [m]")
-    coefficients: Vec3NonNeg = Field(
-        [0.7, 0.8, 0.1], description="c_x, c_y, c_n of Fossen's simple wind coefficients"
+    WindConfig = section_model(
+        "WindConfig",
+        WIND,
+        "``[wind]``: a mean wind plus gusts on the above-water hull (Fossen 2021, §10.1).",
+        __name__,
     )
-    air_density: PosFloat = Field(1.225, description="air density rho_a [kg/m^3]")
 
 
 def move_tau_max(data: dict) -> dict:
