@@ -114,3 +114,70 @@ def test_check_compiles_nothing(tmp_path):
     assert "all 6 conditions hold" in out.stdout
     compiled = list((tmp_path / "cache").rglob("*.nbi"))
     assert compiled == []
+
+
+# numba reached through a finder of its own (a frozen app's importer, an editable install's
+# finder, a zip): the package's cache must be configured all the same
+_OWN_FINDER = """
+import importlib.machinery, os, sys
+import numba as _probe
+site = os.path.dirname(os.path.dirname(_probe.__file__))
+for name in [m for m in sys.modules if m.split('.')[0] in {'numba', 'llvmlite'}]:
+    del sys.modules[name]
+sys.path[:] = [p for p in sys.path if os.path.abspath(p) != os.path.abspath(site)]
+class SiteFinder:
+    def find_spec(self, fullname, path=None, target=None):
+        if path is None:
+            return importlib.machinery.PathFinder.find_spec(fullname, [site])
+        return None
+sys.meta_path.append(SiteFinder())
+"""
+
+
+def test_numba_cache_is_configured_when_numba_has_a_finder_of_its_own(tmp_path):
+    out = _python(
+        "import auvtrack\n"  # the package first, then numba through the finder below
+        f"{_OWN_FINDER}\n"
+        "from auvtrack.controllers import pid\n"
+        "import auvtrack._jit_cache as jc\n"
+        "print(pid.pid_step._cache._cache_path.startswith(jc.CACHE_DIR))",
+        tmp_path,
+    )
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().splitlines()[-1] == "True"
+
+
+def test_every_module_that_caches_compiled_code_imports_jit_cache():
+    """``@njit(cache=True)`` reads numba's cache directory when it decorates: each module
+    that decorates imports :mod:`auvtrack._jit_cache` at module level, before its first
+    decorator runs."""
+    import ast
+
+    package = SRC / "auvtrack"
+    missing = []
+    for path in sorted(package.rglob("*.py")):
+        text = path.read_text()
+        tree = ast.parse(text)
+        caches = any(
+            isinstance(n, ast.keyword) and n.arg == "cache" and getattr(n.value, "value", 0) is True
+            for n in ast.walk(tree)
+        )
+        if not caches or path.name == "_jit_cache.py":
+            continue
+        first_decorated = min(
+            (n.lineno for n in ast.walk(tree) if getattr(n, "decorator_list", None)),
+            default=len(text.splitlines()) + 1,
+        )
+        imports = [
+            n
+            for n in tree.body
+            if isinstance(n, ast.ImportFrom)
+            and n.lineno < first_decorated
+            and (
+                (n.module or "").endswith("_jit_cache")
+                or any(a.name == "_jit_cache" for a in n.names)
+            )
+        ]
+        if not imports:
+            missing.append(str(path.relative_to(package)))
+    assert missing == []

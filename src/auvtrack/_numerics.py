@@ -11,6 +11,8 @@ import math
 
 from numba import njit
 
+from . import _jit_cache  # noqa: F401 - numba's cache directory, before the first decorator
+
 
 @njit(cache=True, inline="always")
 def wrap_angle(a):

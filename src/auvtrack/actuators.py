@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 from numba import njit
 
+from . import _jit_cache  # noqa: F401 - numba's cache directory, before the first decorator
 from ._validation import ConfigError, vector
 
 

@@ -21,6 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .. import _jit_cache  # noqa: F401 - numba's cache directory, before the first decorator
 from .._numerics import inertial_velocity, rotate, rotate_back, tracking_error
 from .base import Controller
 from .identifier import (

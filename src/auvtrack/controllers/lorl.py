@@ -17,6 +17,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .. import _jit_cache  # noqa: F401 - numba's cache directory, before the first decorator
 from .._numerics import inertial_velocity, tracking_error
 from .._validation import ConfigError
 from .base import Controller

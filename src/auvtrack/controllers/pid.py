@@ -8,6 +8,7 @@ from dataclasses import replace
 import numpy as np
 from numba import njit
 
+from .. import _jit_cache  # noqa: F401 - numba's cache directory, before the first decorator
 from .._numerics import inertial_velocity, rotate, rotate_back, saturation_excess, tracking_error
 from .base import Controller
 from .identifier import MODEL_INERTIA, NOMINAL, NominalModel, nominal_diagonal

@@ -8,6 +8,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .. import _jit_cache  # noqa: F401 - numba's cache directory, before the first decorator
 from .._numerics import (
     body_to_inertial,
     divide,

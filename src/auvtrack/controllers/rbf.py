@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from .. import _jit_cache  # noqa: F401 - numba's cache directory, before the first decorator
 from .._validation import ConfigError, scalar
 
 

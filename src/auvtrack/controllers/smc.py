@@ -51,6 +51,7 @@ from dataclasses import replace
 import numpy as np
 from numba import njit
 
+from .. import _jit_cache  # noqa: F401 - numba's cache directory, before the first decorator
 from .._numerics import inertial_velocity, tracking_error
 from ..vehicles.dynamics import N_VEHICLE_PARAMS
 from .base import Controller, Stateless

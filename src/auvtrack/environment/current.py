@@ -36,6 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from .. import _jit_cache  # noqa: F401 - numba's cache directory, before the first decorator
 from .._validation import ConfigError, scalar
 from ..vehicles.dynamics import N_VEHICLE_PARAMS, current_forces, solve_inertia
 

@@ -34,6 +34,7 @@ import math
 
 from numba import njit
 
+from .. import _jit_cache  # noqa: F401 - numba's cache directory, before the first decorator
 from .._jit_copy import named_copy
 from .._layout import Fields
 from ..actuators import lag_rate

@@ -24,6 +24,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .. import _jit_cache  # noqa: F401 - numba's cache directory, before the first decorator
 from .._layout import Fields
 from .._numerics import wrap_angle
 

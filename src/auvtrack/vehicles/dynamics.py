@@ -50,6 +50,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .. import _jit_cache  # noqa: F401 - numba's cache directory, before the first decorator
+
 N_DAMPING_BASIS = 7
 N_DISTURBANCE_BASIS = 13
 DAMPING_BASIS = ("1", "|u|", "|v|", "|r|", "u^2", "v^2", "r^2")
