@@ -21,12 +21,9 @@ CPU time rather than wall time, because the machine may be shared.
 from __future__ import annotations
 
 import argparse
-import os
-import resource
-import subprocess
-import sys
 import tempfile
-import time
+
+from timing import best_cpu, child_cpu
 
 PAIR = (
     "import math, auvtrack\n"
@@ -48,23 +45,6 @@ RUNS = {
     "simulate_batch parallel": PAIR + "auvtrack.simulate_batch([sc, sc], threads=2)\n",
     "simulate() waves+actuators": ENV_PAIR + "auvtrack.simulate(sc)\n",
 }
-
-
-def child_cpu(code: str, env_extra: dict) -> float:
-    """CPU seconds (user + system) of a fresh process running ``code``."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    subprocess.run([sys.executable, "-c", code], check=True, env=dict(os.environ, **env_extra))
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-
-
-def best_of(fn, repeats: int) -> float:
-    best = float("inf")
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t)
-    return best
 
 
 def main() -> None:
@@ -94,11 +74,11 @@ def main() -> None:
     sc = auvtrack.scenarios.paper()
     n = int(round(sc.duration / sc.time_step)) + 1
     auvtrack.simulate(auvtrack.scenarios.paper(duration=0.01))
-    warm = best_of(lambda: auvtrack.simulate(sc), args.repeats)
+    warm = best_cpu(lambda: auvtrack.simulate(sc), args.repeats)
     print(f"warm simulate()            : {warm:8.4f} s  {n / warm:12,.0f} steps/s")
     cases = [auvtrack.scenarios.paper(sensor_noise=True, seed=s) for s in range(8)]
     auvtrack.simulate_batch(cases[:1], threads=1)
-    batch = best_of(lambda: auvtrack.simulate_batch(cases, threads=1), max(args.repeats // 2, 1))
+    batch = best_cpu(lambda: auvtrack.simulate_batch(cases, threads=1), max(args.repeats // 2, 1))
     print(
         f"warm simulate_batch 8 x 1t : {batch:8.4f} s  {8 * n / batch:12,.0f} steps/s "
         f"({batch / 8 / warm:.2f}x a warm simulate per case)"

@@ -18,6 +18,7 @@ import math
 import time
 
 import numpy as np
+from timing import best_wall
 
 
 def timed(fn) -> tuple[float, float]:
@@ -25,15 +26,6 @@ def timed(fn) -> tuple[float, float]:
     c, w = time.process_time(), time.perf_counter()
     fn()
     return time.process_time() - c, time.perf_counter() - w
-
-
-def best_of(fn, repeats: int) -> float:
-    best = float("inf")
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t)
-    return best
 
 
 def main() -> None:
@@ -95,9 +87,9 @@ def main() -> None:
     out = np.empty(n)
     elevation_on_grid(om, amp, ph, 0.001, 0.5, 0, out)
     elevation_at(om, amp, ph, np.arange(n) * 0.001, out)
-    grid = best_of(lambda: elevation_on_grid(om, amp, ph, 0.001, 0.5, 0, out), args.repeats)
+    grid = best_wall(lambda: elevation_on_grid(om, amp, ph, 0.001, 0.5, 0, out), args.repeats)
     tt = (np.arange(n) + 0.5) * 0.001
-    direct = best_of(lambda: elevation_at(om, amp, ph, tt, out), args.repeats)
+    direct = best_wall(lambda: elevation_at(om, amp, ph, tt, out), args.repeats)
     print(
         f"wave elevation, {len(om)} components on the {n}-step grid: rotation recurrence "
         f"{grid * 1e3:.1f} ms, direct cosines {direct * 1e3:.1f} ms "

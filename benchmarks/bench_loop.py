@@ -25,17 +25,10 @@ import tempfile
 import time
 from pathlib import Path
 
+from timing import best_wall
+
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-
-
-def best_of(fn, repeats: int) -> float:
-    best = float("inf")
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t)
-    return best
 
 
 def fresh_process(code: str, env_extra: dict) -> float:
@@ -59,9 +52,9 @@ def main() -> None:
     sc = auvtrack.scenarios.paper(controller=args.controller)
     n = int(round(sc.duration / sc.time_step)) + 1
     auvtrack.simulate(auvtrack.scenarios.paper(controller=args.controller, duration=0.01))
-    warm = best_of(lambda: auvtrack.simulate(sc), repeats)
+    warm = best_wall(lambda: auvtrack.simulate(sc), repeats)
     simulate_handwritten(0.01)
-    hand = best_of(lambda: simulate_handwritten(90.0), repeats)
+    hand = best_wall(lambda: simulate_handwritten(90.0), repeats)
     print(f"scenario: paper, {args.controller}, {n} steps of {sc.time_step * 1e3:g} ms")
     print(f"warm library loop : {warm:8.4f} s  {n / warm:12,.0f} steps/s")
     print(f"hand-written numba: {hand:8.4f} s  {n / hand:12,.0f} steps/s")
@@ -85,8 +78,8 @@ def main() -> None:
         # calm and current runs alternate, best of each, so load changes hit both alike
         calm, cur_t = [], []
         for _ in range(repeats):
-            calm.append(best_of(lambda: auvtrack.simulate(sc), 1))
-            cur_t.append(best_of(lambda sc_c=sc_c: auvtrack.simulate(sc_c), 1))
+            calm.append(best_wall(lambda: auvtrack.simulate(sc), 1))
+            cur_t.append(best_wall(lambda sc_c=sc_c: auvtrack.simulate(sc_c), 1))
         print(
             f"{label:20s}: {min(cur_t):8.4f} s  {n / min(cur_t):12,.0f} steps/s  "
             f"({min(cur_t) / min(calm):.2f}x calm water)"

@@ -23,37 +23,17 @@ import argparse
 import dataclasses
 import os
 import pickle
-import resource
 import subprocess
 import sys
-import time
+
+from timing import best_cpu, child_cpu
 
 CFG = {"sensor_noise": {"enabled": True}, "simulation": {"seed": 3}}
 
 
-def best_of(fn, repeats: int) -> float:
-    """Least CPU time of ``fn()`` over ``repeats`` calls [s] (this process, all threads)."""
-    best = float("inf")
-    for _ in range(repeats):
-        t = time.process_time()
-        fn()
-        best = min(best, time.process_time() - t)
-    return best
-
-
-def _children_cpu() -> float:
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
-
-
 def fresh(code: str, repeats: int) -> float:
     """Least CPU time of a fresh interpreter running ``code`` [s]."""
-    best = float("inf")
-    for _ in range(repeats):
-        t = _children_cpu()
-        subprocess.run([sys.executable, "-c", code], check=True, env=dict(os.environ))
-        best = min(best, _children_cpu() - t)
-    return best
+    return min(child_cpu(code) for _ in range(repeats))
 
 
 FIRST_VS_LATER = """
@@ -113,21 +93,21 @@ def main() -> None:
     run_case(CFG)
     cfg = parse_config(CFG)
     sc = build_scenario(cfg)
-    line("parse_config (validation)", best_of(lambda: parse_config(CFG), n))
-    line("build_scenario", best_of(lambda: build_scenario(cfg), n))
+    line("parse_config (validation)", best_cpu(lambda: parse_config(CFG), n))
+    line("build_scenario", best_cpu(lambda: build_scenario(cfg), n))
     steps = int(round(sc.duration / sc.time_step))
     t_grid = np.arange(steps + 1) * sc.time_step
     line(
         "reference on the grid (evaluate + stacked)",
-        best_of(lambda: sc.reference.evaluate(t_grid).stacked(), n),
+        best_cpu(lambda: sc.reference.evaluate(t_grid).stacked(), n),
     )
     line(
         "sensor noise on the grid (sample, every row)",
-        best_of(lambda: sc.sensor_noise.sample(t_grid, np.random.default_rng(3)), n),
+        best_cpu(lambda: sc.sensor_noise.sample(t_grid, np.random.default_rng(3)), n),
     )
     line(
         "sensor noise, window only (sample_window)",
-        best_of(lambda: sc.sensor_noise.sample_window(t_grid, np.random.default_rng(3)), n),
+        best_cpu(lambda: sc.sensor_noise.sample_window(t_grid, np.random.default_rng(3)), n),
     )
     # the compiled loop alone, with the inputs simulate() would build
     from auvtrack.sim.bundles import loop_args, new_records, new_work
@@ -143,33 +123,33 @@ def main() -> None:
         rec = new_records(nrec, sc.controller.n_diagnostics, p.plant.xp.shape[0] - 6)
         loop(*loop_args(p.plant, p.controller, run, new_work(), rec, np.zeros(0), 0, steps + 1))
 
-    t_rec = best_of(lambda: loop_only(True), n)
-    t_norec = best_of(lambda: loop_only(False), n)
+    t_rec = best_cpu(lambda: loop_only(True), n)
+    t_norec = best_cpu(lambda: loop_only(False), n)
     line("compiled loop, recording every step", t_rec, f"{(steps + 1) / t_rec:,.0f} steps/s")
     line(
         "compiled loop, recording nothing but the last step",
         t_norec,
         f"recording costs {(t_rec / t_norec - 1) * 100:.0f} %",
     )
-    line("simulate() (record_every = 1)", best_of(lambda: auvtrack.simulate(sc), n))
+    line("simulate() (record_every = 1)", best_cpu(lambda: auvtrack.simulate(sc), n))
     sc_sparse = dataclasses.replace(sc, record_every=steps)
-    line("simulate() (record_every = all steps)", best_of(lambda: auvtrack.simulate(sc_sparse), n))
+    line("simulate() (record_every = all steps)", best_cpu(lambda: auvtrack.simulate(sc_sparse), n))
     res = auvtrack.simulate(sc)
-    line("metrics.summary(result) on 90,001 rows", best_of(lambda: metrics.summary(res, 10.0), n))
+    line("metrics.summary(result) on 90,001 rows", best_cpu(lambda: metrics.summary(res, 10.0), n))
     row = run_case(CFG)
     line(
         "pickle + unpickle one row",
-        best_of(lambda: pickle.loads(pickle.dumps(row)), n),
+        best_cpu(lambda: pickle.loads(pickle.dumps(row)), n),
         f"{len(pickle.dumps(row))} bytes",
     )
-    line("pickle + unpickle one case config", best_of(lambda: pickle.loads(pickle.dumps(CFG)), n))
+    line("pickle + unpickle one case config", best_cpu(lambda: pickle.loads(pickle.dumps(CFG)), n))
     line(
         "simulate_batch([case]) (metrics summed in the loop)",
-        best_of(lambda: auvtrack.simulate_batch([sc], threads=1), n),
+        best_cpu(lambda: auvtrack.simulate_batch([sc], threads=1), n),
     )
     line(
         "sweep.run_case (one whole case: validation, build, batch)",
-        best_of(lambda: run_case(CFG), n),
+        best_cpu(lambda: run_case(CFG), n),
     )
     print(f"nproc {os.cpu_count()}, load average {os.getloadavg()}")
 
