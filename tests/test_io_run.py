@@ -138,3 +138,15 @@ def test_a_bad_format_is_refused_before_anything_is_written(tmp_path, run, save,
 
 def test_parse_save_reads_a_list_as_written():
     assert parse_save("NPZ, .mat,npz,") == ("npz", "mat")
+
+
+def test_a_folder_written_again_keeps_no_series_of_an_earlier_run(tmp_path, run):
+    """The formats are the caller's choice now: a format left out this time must not leave
+    the earlier run's file beside this run's (it would read as this run's series)."""
+    cfg, res = run
+    write_run(res, tmp_path, figures=False, save="npz,mat,csv")
+    written = write_run(res, tmp_path, figures=False, save="npz")
+    files = sorted(p.name for p in tmp_path.iterdir() if not p.name.startswith("."))  # the lock
+    assert files == sorted(p.name for p in written)
+    assert not (tmp_path / "timeseries.mat").exists()
+    assert not (tmp_path / "timeseries.csv").exists()

@@ -193,7 +193,9 @@ def write_run(
     when ``config`` is given) and the PNG figures of
     :func:`auvtrack.plots.run_figures` (unless ``figures=False``). Every file is
     replaced atomically, and the folder is locked while they are written (a
-    second writer is refused with :class:`~auvtrack.io.FolderInUse`).
+    second writer is refused with :class:`~auvtrack.io.FolderInUse`); a
+    ``timeseries.<format>`` of a format not in ``save`` (an earlier run's) is
+    deleted.
 
     Parameters
     ----------
@@ -243,4 +245,8 @@ def write_run(
             if error is not None:
                 raise error
             written += saves.result()
+        # a format left out this time: the earlier run's file would pass for this run's
+        for fmt in SAVE_FORMATS:
+            if fmt not in formats:
+                (out / f"timeseries.{fmt}").unlink(missing_ok=True)
     return written
