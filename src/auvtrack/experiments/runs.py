@@ -245,8 +245,9 @@ def _add_missing(runs: tuple, new: list) -> tuple:
     return tuple(out)
 
 
-# The paper read closer (experiments/reading.py). Remark 6 gives neither the size nor the
-# bandwidth of its noise: Table 2 under several readings of the bandwidth, the same std.
+# The paper read closer (experiments/reading/noise_readings.py). Remark 6 gives neither the
+# size nor the bandwidth of its noise: Table 2 under several readings of the bandwidth, the
+# same std.
 # (key, description, SensorNoise keywords, controller options of the reading)
 NOISE_READINGS: tuple[tuple[str, str, dict, dict], ...] = (
     ("step", "new value every 1 ms plant step (default)", {}, {}),
@@ -417,7 +418,7 @@ def run_one(spec: RunSpec, *, duration: float, seed: int, t0: float) -> tuple[di
     summ = metrics.summary(res, t0)
     ok = res.ok
     iae = [summ.get(f"iae_{c}") for c in CHANNELS] if ok else [None] * 3
-    # mean inertia estimate over [t0, end] (the invariant IAE x mean m_hat, reading.py)
+    # mean inertia estimate over [t0, end] (the invariant IAE x mean m_hat, reading/inertia.py)
     # (only a controller with an inertia estimate records m_hat)
     late = res.t >= t0
     m_hat = res.diagnostics.get("m_hat")
