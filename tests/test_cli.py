@@ -507,3 +507,22 @@ def test_the_sweep_summary_reads_at_80_columns():
         "0.0101",
         "n/a",
     ]
+
+
+def test_an_import_error_while_writing_is_not_reported_as_missing_figures(
+    monkeypatch, tmp_path, capsys
+):
+    """auvtrack.plots is imported with the run folder writer, before the run: an ImportError
+    raised while writing (scipy for the .mat, say) is that error, not "figures skipped"."""
+    calls = []
+
+    def failing_write_run(result, out, **kw):
+        calls.append(kw["figures"])
+        raise ImportError("No module named 'scipy'")
+
+    monkeypatch.setattr("auvtrack.run_folder.write_run", failing_write_run)
+    cfg = _toml(tmp_path, "[simulation]\nduration = 0.2\n")
+    with pytest.raises(ImportError, match="scipy"):
+        main(["run", cfg, "--out", str(tmp_path / "o")])
+    assert calls == [True]
+    assert "figures skipped" not in capsys.readouterr().err

@@ -323,15 +323,8 @@ def run(
         bar.close()
 
     t0 = cfg.metrics.t0
-    exit_code = 0
-    try:
-        written = write_run(res, folder, config=cfg, figures=figures, save=formats)
-    except ImportError as exc:  # auvtrack.plots missing: everything but the figures
-        stderr.print(
-            f"auvtrack: figures skipped: auvtrack.plots is not available ({exc})", markup=False
-        )
-        written = write_run(res, folder, config=cfg, figures=False, save=formats)
-        exit_code = 1
+    # auvtrack.plots (matplotlib, a dependency) came with the run folder writer above
+    written = write_run(res, folder, config=cfg, figures=figures, save=formats)
 
     table = _table(title="IAE, eq. (48)", title_justify="left")
     table.add_column("channel")
@@ -355,7 +348,7 @@ def run(
         stderr.print(f"[bold red]diverged[/]: {res.message}", soft_wrap=True)
         raise typer.Exit(1)
     stdout.print(f"status: [green]{res.status}[/] (t = {res.t_stop:g} s)")
-    raise typer.Exit(exit_code)
+    raise typer.Exit(0)
 
 
 def _written_line(written: list[Path], folder: Path) -> str:
