@@ -10,24 +10,23 @@ import sys
 import time
 
 
-def best_wall(fn, repeats: int) -> float:
-    """Least wall time of ``fn()`` over ``repeats`` calls [s]."""
+def _best(fn, repeats: int, clock) -> float:
     best = float("inf")
     for _ in range(repeats):
-        t = time.perf_counter()
+        t = clock()
         fn()
-        best = min(best, time.perf_counter() - t)
+        best = min(best, clock() - t)
     return best
+
+
+def best_wall(fn, repeats: int) -> float:
+    """Least wall time of ``fn()`` over ``repeats`` calls [s]."""
+    return _best(fn, repeats, time.perf_counter)
 
 
 def best_cpu(fn, repeats: int) -> float:
     """Least CPU time of ``fn()`` over ``repeats`` calls [s] (this process, all threads)."""
-    best = float("inf")
-    for _ in range(repeats):
-        t = time.process_time()
-        fn()
-        best = min(best, time.process_time() - t)
-    return best
+    return _best(fn, repeats, time.process_time)
 
 
 def children_cpu() -> float:
