@@ -52,3 +52,46 @@ def test_reentrant_inside_one_process(tmp_path):
     assert subprocess.run([sys.executable, "-c", code, str(tmp_path)]).returncode == 3
     outer.release()
     assert subprocess.run([sys.executable, "-c", code, str(tmp_path)]).returncode == 0
+
+
+_HOLD_SHARED = (
+    "import sys\n"
+    "from auvtrack.io import FolderLock\n"
+    "lock = FolderLock(sys.argv[1], shared=True, what='a shared holder').acquire()\n"
+    "print('held', flush=True)\n"
+    "sys.stdin.read()\n"
+)
+
+
+def test_a_shared_lock_lets_shared_holders_in_and_refuses_an_exclusive_one(tmp_path):
+    proc = subprocess.Popen(
+        [sys.executable, "-c", _HOLD_SHARED, str(tmp_path)],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert proc.stdout.readline().strip() == "held"
+        with pytest.raises(FolderInUse, match="a shared holder"):
+            FolderLock(tmp_path).acquire()
+        with FolderLock(tmp_path, shared=True) as lock:
+            assert lock.held and lock.shared
+    finally:
+        proc.stdin.close()
+        proc.wait()
+    FolderLock(tmp_path).acquire().release()  # the exclusive lock once everyone left
+
+
+def test_share_turns_an_exclusive_lock_into_a_shared_one(tmp_path):
+    lock = FolderLock(tmp_path).acquire()
+    lock.share()
+    proc = subprocess.run(
+        [sys.executable, "-c", _HOLD_SHARED, str(tmp_path)],
+        input="",
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    lock.release()
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "held"

@@ -13,6 +13,13 @@ so a stale lock file never blocks anyone; the file itself stays (removing it
 would race with a process opening it). Inside one process the lock is
 re-entrant: ``auvtrack run`` holds it and the library's ``write_run`` takes it
 again without deadlocking.
+
+A lock may be *shared* (``shared=True``): holders that mean to work in one folder
+together (``auvtrack tune --resume``: processes adding trials to one study) share
+it, and an exclusive writer (a new study, which deletes the old one) is refused
+while any of them runs, as they are while it runs. :meth:`FolderLock.share` turns
+a held exclusive lock into a shared one: a process that took it exclusively knows
+it was alone at that moment (e.g. that no other process is running a trial).
 """
 
 from __future__ import annotations
@@ -31,7 +38,8 @@ LOCK_NAME = ".auvtrack.lock"
 if sys.platform == "win32":  # pragma: no cover - exercised on Windows only
     import msvcrt
 
-    def _try_lock(fd: int) -> bool:
+    def _try_lock(fd: int, shared: bool = False) -> bool:
+        # msvcrt has no shared lock: a shared holder excludes everyone, the safe side
         try:
             msvcrt.locking(fd, msvcrt.LK_NBLCK, 1)
             return True
@@ -44,9 +52,9 @@ if sys.platform == "win32":  # pragma: no cover - exercised on Windows only
 else:
     import fcntl
 
-    def _try_lock(fd: int) -> bool:
+    def _try_lock(fd: int, shared: bool = False) -> bool:
         try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            fcntl.flock(fd, (fcntl.LOCK_SH if shared else fcntl.LOCK_EX) | fcntl.LOCK_NB)
             return True
         except BlockingIOError:
             return False
@@ -76,12 +84,16 @@ class FolderLock:
     what : str
         What the holder is doing; written into the lock file so a refused
         process can say who holds it.
+    shared : bool
+        Take a shared lock: other shared holders are let in, an exclusive one is
+        refused (default: exclusive).
 
     Use as a context manager, or :meth:`acquire` / :meth:`release`.
     """
 
-    def __init__(self, folder, *, field: str = "out", what: str = ""):
+    def __init__(self, folder, *, field: str = "out", what: str = "", shared: bool = False):
         self.folder = Path(folder)
+        self.shared = shared
         self.field = field
         self.what = what or " ".join(["auvtrack", *sys.argv[1:2]])
         self._key: tuple[int, int] | None = None
@@ -97,7 +109,7 @@ class FolderLock:
                 return self
             path = self.folder / LOCK_NAME
             fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
-            if not _try_lock(fd):
+            if not _try_lock(fd, self.shared):
                 holder = _read_holder(fd)
                 os.close(fd)
                 raise FolderInUse(
@@ -106,13 +118,23 @@ class FolderLock:
                     f"another {self.field}"
                 )
             try:  # who holds it, for the message of the next one
-                os.ftruncate(fd, 0)
+                if not self.shared:  # a shared holder leaves the others' line
+                    os.ftruncate(fd, 0)
                 os.pwrite(fd, f"pid {os.getpid()}: {self.what}\n".encode(), 0)
             except (OSError, AttributeError):
                 pass
             _held[key] = [fd, 1]
             self._key = key
         return self
+
+    def share(self) -> None:
+        """Turn the held exclusive lock into a shared one (other shared holders may join)."""
+        with _guard:
+            if self._key is None or self._key not in _held or self.shared:
+                return
+            if not _try_lock(_held[self._key][0], True):  # pragma: no cover - never refused
+                return
+            self.shared = True
 
     def release(self) -> None:
         """Give the lock back (the last release of this process unlocks)."""
