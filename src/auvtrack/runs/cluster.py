@@ -8,13 +8,62 @@ rerun on another worker by the scheduler; outcomes come back as each batch finis
 
 from __future__ import annotations
 
+import os
+import socket
 from collections.abc import Callable, Iterator, Sequence
+from urllib.parse import urlsplit
 from uuid import uuid4
 
 from .._validation import ConfigError
 from .outcome import error_outcome
 
-__all__ = ["connect", "dask_map"]
+__all__ = ["CONNECT_TIMEOUT_S", "MAX_LOCAL_WORKERS_PER_CPU", "connect", "dask_map"]
+
+CONNECT_TIMEOUT_S = 10.0
+"""Seconds to reach a scheduler, its handshake included."""
+
+MAX_LOCAL_WORKERS_PER_CPU = 4
+"""``local:N`` starts N worker processes on this machine: more than a few per CPU only
+queue on the cores (and each process holds its own interpreter and JIT cache), while a
+count like 100000 forks until the machine stalls."""
+
+
+def _probe(text: str) -> None:
+    """Refuse an address where no Dask scheduler answers, within :data:`CONNECT_TIMEOUT_S`.
+
+    distributed's own timeout does not cover its handshake (a port that speaks HTTP held
+    the Client over 90 s) and retries a refused connection until it runs out (15 s). A
+    scheduler writes its handshake as soon as a connection opens, so a plain socket that
+    connects and reads a first byte tells a scheduler from a closed port or another
+    server; only ``tcp://`` addresses (and bare ``host:port``) are probed this way.
+    """
+    url = urlsplit(text if "://" in text else f"tcp://{text}")
+    if url.scheme != "tcp":
+        return
+    try:
+        host, port = url.hostname, url.port
+    except ValueError:
+        host, port = None, None
+    if not host or port is None:
+        raise ConfigError(f"--scheduler: expected tcp://HOST:PORT, got {text!r}")
+    try:
+        with socket.create_connection((host, port), timeout=CONNECT_TIMEOUT_S) as sock:
+            sock.settimeout(CONNECT_TIMEOUT_S)
+            first = sock.recv(1)
+    except TimeoutError:
+        raise ConfigError(
+            f"--scheduler: {text!r} is not a Dask scheduler (it sent no handshake within "
+            f"{CONNECT_TIMEOUT_S:g} s)"
+        ) from None
+    except OSError as exc:
+        raise ConfigError(
+            f"--scheduler: cannot reach a Dask scheduler at {text!r} "
+            f"({exc.strerror or type(exc).__name__})"
+        ) from None
+    if not first:
+        raise ConfigError(
+            f"--scheduler: {text!r} is not a Dask scheduler (it closed the connection)"
+        )
 
 
 def connect(scheduler):
@@ -43,13 +92,20 @@ def connect(scheduler):
             n = 0
         if n < 1:
             raise ConfigError(f"--scheduler: local:N needs a positive worker count, got {text!r}")
+        limit = (os.cpu_count() or 1) * MAX_LOCAL_WORKERS_PER_CPU
+        if n > limit:
+            raise ConfigError(
+                f"--scheduler: local:N at most {limit} workers on this machine "
+                f"({MAX_LOCAL_WORKERS_PER_CPU} per CPU), got {text!r}"
+            )
         cluster = distributed.LocalCluster(
             n_workers=n, threads_per_worker=1, dashboard_address=None
         )
         client = distributed.Client(cluster)
         return client, [client, cluster]
+    _probe(text)
     try:
-        client = distributed.Client(text, timeout=10)
+        client = distributed.Client(text, timeout=CONNECT_TIMEOUT_S)
     except (OSError, TimeoutError, ValueError) as exc:
         raise ConfigError(
             f"--scheduler: cannot reach a Dask scheduler at {text!r} ({type(exc).__name__}: {exc})"

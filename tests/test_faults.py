@@ -1,0 +1,126 @@
+"""The newer surfaces under faults and bad input (issue 17 §3): campaigns, tuning, clusters,
+vehicles and references refuse with one line naming the field, never hang, lose nothing."""
+
+from __future__ import annotations
+
+import http.server
+import socket
+import threading
+import time
+
+import pytest
+
+from auvtrack import ConfigError
+from auvtrack.campaign import parse_campaign
+from auvtrack.campaign.spec import MAX_SAMPLES
+from auvtrack.campaign.tune import parse_tune
+from auvtrack.cli import main
+
+CAMPAIGN = """
+[simulation]
+duration = 1.0
+[metrics]
+t0 = 0.5
+[campaign]
+controllers = ["pid"]
+samples = 2
+"""
+
+
+def _one_line_error(capsys, field: str) -> str:
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"auvtrack: error: {field}"), err
+    assert "\n" not in err and "Traceback" not in err
+    return err
+
+
+# --- samples: bounded, refused before any work --------------------------------------------
+
+
+@pytest.mark.parametrize("n", [MAX_SAMPLES + 1, 10**8])
+def test_campaign_samples_above_the_bound_are_refused_before_any_work(tmp_path, capsys, n):
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(CAMPAIGN)
+    start = time.perf_counter()
+    assert main(["campaign", str(cfg), "--out", str(tmp_path / "o"), "--samples", str(n)]) == 2
+    assert time.perf_counter() - start < 10
+    assert str(MAX_SAMPLES) in _one_line_error(capsys, "--samples: ")
+    assert not (tmp_path / "o").exists()
+    with pytest.raises(ConfigError, match=r"^campaign\.samples: at most 100000"):
+        parse_campaign({"campaign": {"samples": n}})
+    assert parse_campaign({"campaign": {"samples": MAX_SAMPLES}}).samples == MAX_SAMPLES
+
+
+def test_tune_samples_above_the_bound_are_refused():
+    with pytest.raises(ConfigError, match=r"^tune\.samples: at most 100000"):
+        parse_tune({"tune": {"samples": 10**8}})
+    with pytest.raises(ConfigError, match=r"^--samples: at most 100000"):
+        parse_tune({}, samples=MAX_SAMPLES + 1)
+    assert parse_tune({"tune": {"samples": MAX_SAMPLES}}).samples == MAX_SAMPLES
+
+
+# --- --scheduler: bounded by the machine, never a hang ------------------------------------
+
+
+def test_a_local_cluster_larger_than_the_machine_is_refused_with_the_field():
+    pytest.importorskip("distributed")
+    import os
+
+    from auvtrack.runs.cluster import MAX_LOCAL_WORKERS_PER_CPU, connect
+
+    limit = (os.cpu_count() or 1) * MAX_LOCAL_WORKERS_PER_CPU
+    with pytest.raises(ConfigError, match=rf"^--scheduler: local:N at most {limit} workers"):
+        connect("local:100000")
+    with pytest.raises(ConfigError, match="^--scheduler: "):
+        connect(f"local:{limit + 1}")
+
+
+def test_a_closed_port_fails_at_once():
+    pytest.importorskip("distributed")
+    from auvtrack.runs.cluster import connect
+
+    with socket.socket() as s:  # a port nobody listens on once this socket is closed
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    start = time.perf_counter()
+    with pytest.raises(ConfigError, match=f"^--scheduler: cannot reach .*127.0.0.1:{port}"):
+        connect(f"tcp://127.0.0.1:{port}")
+    assert time.perf_counter() - start < 5
+
+
+def test_a_port_that_speaks_http_fails_within_the_timeout():
+    pytest.importorskip("distributed")
+    from auvtrack.runs.cluster import CONNECT_TIMEOUT_S, connect
+
+    server = http.server.HTTPServer(("127.0.0.1", 0), http.server.BaseHTTPRequestHandler)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        port = server.server_address[1]
+        start = time.perf_counter()
+        with pytest.raises(ConfigError, match="^--scheduler: .*not a Dask scheduler"):
+            connect(f"tcp://127.0.0.1:{port}")
+        assert time.perf_counter() - start < CONNECT_TIMEOUT_S + 5
+    finally:
+        server.shutdown()
+        server.server_close()
+
+
+def test_a_real_scheduler_still_connects_after_the_probe():
+    distributed = pytest.importorskip("distributed")
+    from auvtrack.runs.cluster import connect
+
+    with distributed.LocalCluster(
+        n_workers=1,
+        threads_per_worker=1,
+        processes=False,
+        dashboard_address=None,
+        protocol="tcp://",
+        host="127.0.0.1",
+    ) as cluster:
+        client, to_close = connect(cluster.scheduler_address)
+        try:
+            assert client.submit(sum, [1, 2]).result() == 3
+        finally:
+            for thing in to_close:
+                thing.close()
