@@ -4,6 +4,7 @@ vehicles and references refuse with one line naming the field, never hang, lose 
 from __future__ import annotations
 
 import http.server
+import json
 import socket
 import threading
 import time
@@ -11,7 +12,7 @@ import time
 import pytest
 
 from auvtrack import ConfigError
-from auvtrack.campaign import parse_campaign
+from auvtrack.campaign import parse_campaign, run_campaign
 from auvtrack.campaign.spec import MAX_SAMPLES
 from auvtrack.campaign.tune import parse_tune
 from auvtrack.cli import main
@@ -124,3 +125,51 @@ def test_a_real_scheduler_still_connects_after_the_probe():
         finally:
             for thing in to_close:
                 thing.close()
+
+
+# --- a campaign's folder -------------------------------------------------------------------
+
+SMALL = {
+    "simulation": {"duration": 1.0},
+    "metrics": {"t0": 0.5},
+    "campaign": {"controllers": ["pid"], "samples": 2},
+    "uncertainty": {"mass_scale": {"dist": "uniform", "low": 0.8, "high": 1.2}},
+}
+
+
+def test_a_resume_without_campaign_json_but_with_rows_is_refused(tmp_path):
+    run_campaign(parse_campaign(SMALL), tmp_path, workers=1)
+    (tmp_path / "campaign.json").unlink()
+    other = parse_campaign({**SMALL, "campaign": {**SMALL["campaign"], "seed": 7}})
+    with pytest.raises(ConfigError, match=r"^--resume: .*campaign\.json is missing"):
+        run_campaign(other, tmp_path, workers=1, resume=True)
+    assert len((tmp_path / "samples.jsonl").read_text().splitlines()) == 2  # nothing lost
+
+
+def _without(*keys):
+    return lambda row: {k: v for k, v in row.items() if k not in keys}
+
+
+@pytest.mark.parametrize(
+    "spoil",
+    [
+        _without("iae_x", "failed"),  # an "ok" row without its metrics
+        lambda row: {**row, "iae_x": "a"},  # a metric that is not a number
+        lambda row: {**row, "sample": [0]},  # unhashable
+        _without("status"),
+    ],
+)
+def test_log_rows_that_are_not_campaign_rows_run_again(tmp_path, spoil):
+    from auvtrack.campaign.stats import summary_rows
+
+    spec = parse_campaign(SMALL)
+    full = run_campaign(spec, tmp_path, workers=1)
+    log = tmp_path / "samples.jsonl"
+    lines = log.read_text().splitlines()
+    log.write_text(json.dumps(spoil(json.loads(lines[0]))) + "\n" + lines[1] + "\n")
+    again = run_campaign(spec, tmp_path, workers=1, resume=True)
+    assert again.resumed == 1
+    assert [r["iae_sum"] for r in again.rows] == [r["iae_sum"] for r in full.rows]
+    assert summary_rows(again.rows, list(spec.controllers), seed=0)  # no KeyError
+    recorded = [json.loads(x) for x in log.read_text().splitlines()]
+    assert [r["sample"] for r in recorded] == [1, 0]  # the spoilt row is gone, not kept

@@ -219,7 +219,31 @@ def case_folder(spec: CampaignSpec, out: Path | str) -> CaseFolder:
         lambda path: CaseLog(path, header, name=LOG_NAME, csv=None, key=KEY),
         DEFINITION_NAME,
         "campaign",
+        accept=lambda row: is_campaign_row(row, header),
     )
+
+
+_TEXT_COLUMNS = ("controller", "kind", "status", "failure", "message")
+
+
+def is_campaign_row(row: dict, columns: list[str]) -> bool:
+    """True when a logged row has every column of a campaign row, each of its type (the
+    statistics read them all): text, a flag, or a number (None for NaN)."""
+    for col in columns:
+        if col not in row:
+            return False
+        v = row[col]
+        if col in _TEXT_COLUMNS:
+            ok = isinstance(v, str)
+        elif col == "failed":
+            ok = isinstance(v, bool)
+        elif col in ("sample", "noise_seed"):
+            ok = isinstance(v, int) and not isinstance(v, bool)
+        else:
+            ok = v is None or (isinstance(v, (int, float)) and not isinstance(v, bool))
+        if not ok:
+            return False
+    return True
 
 
 def run_campaign(

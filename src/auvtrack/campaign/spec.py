@@ -39,7 +39,20 @@ from ..config import parse_config
 from ..controllers import CONTROLLERS, PYTHON_CONTROLLERS
 from .uncertainty import Distribution, parse_uncertainty
 
-__all__ = ["CampaignSpec", "FailureRule", "parse_campaign", "failure_of", "CAMPAIGN_KEYS"]
+__all__ = [
+    "CampaignSpec",
+    "FailureRule",
+    "parse_campaign",
+    "failure_of",
+    "CAMPAIGN_KEYS",
+    "MAX_SAMPLES",
+]
+
+MAX_SAMPLES = 100_000
+"""The most samples of a campaign or a tuning trial. Every sample is drawn, built and
+validated before the first run, about 10 ms each (2 cores), so 1e5 samples already take
+some 17 minutes before anything runs, and a count like 1e8 would build cases for days and
+hold them all in memory: a typo, refused before any work rather than run."""
 
 CAMPAIGN_KEYS = (
     "controllers",
@@ -155,6 +168,17 @@ def _positive(where: str, v, *, integer: bool = False, allow_zero: bool = False)
     return v
 
 
+def check_samples(where: str, n) -> int:
+    """A positive integer count of samples, at most :data:`MAX_SAMPLES`."""
+    _positive(where, n, integer=True)
+    if n > MAX_SAMPLES:
+        raise ConfigError(
+            f"{where}: at most {MAX_SAMPLES} samples (every sample is built before the first "
+            f"run), got {n!r}"
+        )
+    return n
+
+
 def parse_campaign(
     data: dict, *, samples: int | None = None, duration: float | None = None
 ) -> CampaignSpec:
@@ -224,7 +248,7 @@ def parse_campaign(
     if reference not in controllers:
         raise ConfigError(f"campaign.reference: expected one of {labels}, got {reference!r}")
     n = samples if samples is not None else camp.get("samples", 100)
-    _positive("--samples" if samples is not None else "campaign.samples", n, integer=True)
+    check_samples("--samples" if samples is not None else "campaign.samples", n)
     seed = camp.get("seed", 0)
     _positive("campaign.seed", seed, integer=True, allow_zero=True)
     rule = FailureRule(

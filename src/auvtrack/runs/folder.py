@@ -6,11 +6,13 @@ is open it is locked (:class:`~auvtrack.io.FolderLock`: a second writer is refus
 once). Opening it:
 
 - with ``resume``: a definition file that differs from this run's definition is refused
-  (a :class:`ConfigError` naming the keys that differ), so two studies never mix in one
-  log; the log is repaired and loaded (:meth:`~auvtrack.io.CaseLog.load`: a torn last
+  (a :class:`ConfigError` naming the keys that differ), and so is a log without its
+  definition file (nothing says which study its rows answer), so two studies never mix
+  in one log; the log is repaired and loaded (:meth:`~auvtrack.io.CaseLog.load`: a torn last
   line, unreadable lines and duplicate rows dropped, each said in a note), and its rows
   that are not final (:func:`~auvtrack.io.is_final`: an error not caused by the config)
-  are removed, so those cases run again;
+  or that the folder does not ``accept`` (a row missing its columns) are removed, so
+  those cases run again;
 - without: the log is emptied;
 
 then the definition is written. What is left to run is every case whose key has no
@@ -57,6 +59,9 @@ class CaseFolder:
         What the folder holds, for messages: ``"sweep"``, ``"campaign"``.
     field : str
         How the folder is named in a refusal: ``"out"``, ``"--out"``.
+    accept : callable, optional
+        ``accept(row) -> bool``: False for a final row that is not a row of this kind of
+        folder (columns missing or of the wrong type); it runs again.
     """
 
     path: Path
@@ -64,6 +69,7 @@ class CaseFolder:
     definition_name: str
     what: str
     field: str = "--out"
+    accept: Callable[[dict], bool] | None = None
 
     @property
     def definition_path(self) -> Path:
@@ -88,26 +94,39 @@ class CaseFolder:
         log = self.log(self.path)
         opened = Opened(log)
         if resume:
-            self._check_definition(definition)
+            self._check_definition(definition, log)
             rows, opened.repair = log.load()
             for line in opened.repair.messages(log.jsonl):
                 note(line)
-            opened.done = {k: r for k, r in rows.items() if is_final(r)}
-            retry = len(rows) - len(opened.done)
+            final = {k: r for k, r in rows.items() if is_final(r)}
+            accept = self.accept or (lambda row: True)
+            opened.done = {k: r for k, r in final.items() if accept(r)}
+            retry, malformed = len(rows) - len(final), len(final) - len(opened.done)
             if retry:
                 note(
                     f"{log.jsonl}: {retry} case(s) failed for a reason other than their "
                     f"config; running them again"
                 )
+            if malformed:
+                note(
+                    f"{log.jsonl}: {malformed} row(s) without the columns of a {self.what} "
+                    f"row; running those cases again"
+                )
+            if retry or malformed:
                 log.rewrite(opened.done.values())
         else:
             log.clear()
         write_json(self.definition_path, definition)
         return opened
 
-    def _check_definition(self, definition: dict) -> None:
+    def _check_definition(self, definition: dict, log: CaseLog) -> None:
         path = self.definition_path
         if not path.exists():
+            if log.jsonl.exists() and log.jsonl.stat().st_size > 0:
+                raise ConfigError(
+                    f"--resume: {path} is missing, so nothing says which {self.what} the "
+                    f"rows of {log.jsonl} belong to; use another --out or drop --resume"
+                )
             return
         try:
             old = json.loads(path.read_text())

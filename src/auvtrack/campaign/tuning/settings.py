@@ -20,6 +20,7 @@ import math
 from dataclasses import dataclass
 
 from ..._validation import ConfigError
+from ..spec import check_samples
 
 __all__ = ["TUNE_KEYS", "TuneSettings", "parse_tune", "trial_cost"]
 
@@ -62,6 +63,7 @@ def parse_tune(data: dict, *, samples: int | None = None) -> TuneSettings:
         ):
             what = "positive integer" if name == "samples" else "non-negative number"
             raise ConfigError(f"{where}: expected a {what}, got {v!r}")
+    check_samples("--samples" if samples is not None else "tune.samples", out.samples)
     return out
 
 
