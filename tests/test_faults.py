@@ -5,7 +5,11 @@ from __future__ import annotations
 
 import http.server
 import json
+import os
+import signal
 import socket
+import subprocess
+import sys
 import threading
 import time
 
@@ -173,3 +177,54 @@ def test_log_rows_that_are_not_campaign_rows_run_again(tmp_path, spoil):
     assert summary_rows(again.rows, list(spec.controllers), seed=0)  # no KeyError
     recorded = [json.loads(x) for x in log.read_text().splitlines()]
     assert [r["sample"] for r in recorded] == [1, 0]  # the spoilt row is gone, not kept
+
+
+# --- signals: 143 for SIGTERM, 130 for SIGINT, and a line saying what is recorded ---------
+
+
+def _cli(*args: str) -> list[str]:
+    return [sys.executable, "-m", "auvtrack.cli", *args]
+
+
+def _env() -> dict:
+    return {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+
+
+def _wait_for_file(proc, predicate, what: str, timeout: float = 300.0) -> None:
+    """Poll until ``predicate()`` (an event in a file the process writes)."""
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        assert proc.poll() is None, f"the process ended before {what}"
+        assert time.monotonic() < deadline, f"no {what} within {timeout} s"
+        time.sleep(0.01)
+
+
+@pytest.mark.parametrize("sig, code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_a_campaign_stopped_by_a_signal_exits_like_a_sweep(tmp_path, sig, code):
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(
+        "[simulation]\nduration = 10.0\n[metrics]\nt0 = 1.0\n[campaign]\n"
+        'controllers = ["pid"]\nsamples = 400\n[uncertainty]\n'
+        'mass_scale = { dist = "uniform", low = 0.8, high = 1.2 }\n'
+    )
+    out = tmp_path / "out"
+    log = out / "samples.jsonl"
+    proc = subprocess.Popen(
+        _cli("campaign", str(cfg), "--out", str(out), "-j", "1"),
+        env=_env(),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        _wait_for_file(proc, lambda: log.exists() and log.read_bytes().count(b"\n") >= 1, "a row")
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == code, err
+    name = "SIGTERM" if sig == signal.SIGTERM else "SIGINT"
+    rows = log.read_bytes().count(b"\n")
+    assert f"interrupted by {name}: {rows} of 400 cases finished, recorded in {log}" in err
+    assert "Traceback" not in err

@@ -730,15 +730,18 @@ def campaign(
                 resume=resume,
                 progress=bar,
             )
-        except KeyboardInterrupt:
+        except KeyboardInterrupt as exc:
             bar.close()
+            name = getattr(exc, "signal_name", "SIGINT")
+            recorded = (  # RunInterrupted counts the cases; earlier, nothing has run
+                str(exc) if hasattr(exc, "finished") else f"interrupted by {name}: no case ran"
+            )
             stderr.print(
-                f"auvtrack: interrupted; every finished run is in {folder / 'samples.jsonl'}"
-                f"; rerun with --resume to go on",
+                f"auvtrack: {recorded}; rerun with --resume to go on",
                 markup=False,
                 soft_wrap=True,
             )
-            raise typer.Exit(130) from None
+            raise typer.Exit(143 if name == "SIGTERM" else 130) from None
     if result.resumed:
         stdout.print(
             f"resumed: {result.resumed} runs were already done"
