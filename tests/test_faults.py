@@ -228,3 +228,137 @@ def test_a_campaign_stopped_by_a_signal_exits_like_a_sweep(tmp_path, sig, code):
     rows = log.read_bytes().count(b"\n")
     assert f"interrupted by {name}: {rows} of 400 cases finished, recorded in {log}" in err
     assert "Traceback" not in err
+
+
+# --- tuning: its study.db, its folder, its interrupts ----------------------------------------
+
+TUNE = (
+    "[simulation]\nduration = 1.0\n[metrics]\nt0 = 0.5\n[campaign]\n"
+    'controllers = ["pid"]\n[tune]\nsamples = 1\n'
+)
+
+
+@pytest.mark.parametrize(
+    "spoil", ["garbage", "truncated", "directory"], ids=["garbage", "truncated", "dir"]
+)
+def test_a_study_db_that_is_not_a_study_is_one_line(tmp_path, capsys, spoil):
+    pytest.importorskip("optuna")
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(TUNE)
+    out = tmp_path / "o"
+    args = ["tune", str(cfg), "-c", "pid", "-n", "1", "-j", "1", "--out", str(out)]
+    db = out / "study.db"
+    if spoil == "truncated":
+        assert main(args) == 0
+        data = db.read_bytes()
+        db.write_bytes(data[: len(data) // 3])
+    else:
+        out.mkdir()
+        db.mkdir() if spoil == "directory" else db.write_text("not a database\n")
+    capsys.readouterr()
+    assert main([*args, "--resume"]) == 2
+    assert "study.db" in _one_line_error(capsys, "--out: ")
+
+
+def _hold(out):
+    """A subprocess that holds ``out`` as a running tune would, until its stdin closes."""
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "import sys\nfrom auvtrack.io import FolderLock\n"
+            "FolderLock(sys.argv[1], what='auvtrack tune --resume', shared=True).acquire()\n"
+            "print('held', flush=True)\nsys.stdin.read()\n",
+            str(out),
+        ],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+        env=_env(),
+    )
+    assert proc.stdout.readline().strip() == "held"
+    return proc
+
+
+def test_a_new_study_is_refused_while_another_tune_runs_in_the_folder(tmp_path, capsys):
+    pytest.importorskip("optuna")
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(TUNE)
+    out = tmp_path / "o"
+    args = ["tune", str(cfg), "-c", "pid", "-n", "1", "-j", "1", "--out", str(out)]
+    assert main(args) == 0
+    before = (out / "study.db").read_bytes()
+    holder = _hold(out)
+    try:
+        capsys.readouterr()
+        assert main(args) == 2  # a new study would delete study.db under the other one
+        assert "in use by another auvtrack process" in _one_line_error(capsys, "--out: ")
+        assert (out / "study.db").read_bytes() == before
+        assert main([*args, "-n", "2", "--resume"]) == 0  # resumes share the folder
+    finally:
+        holder.stdin.close()
+        holder.wait()
+
+
+def test_a_stale_running_trial_fails_on_resume_and_resumes_repeat(tmp_path):
+    optuna = pytest.importorskip("optuna")
+    import shutil
+    import tomllib
+
+    from auvtrack.campaign.tune import tune
+
+    data = tomllib.loads(TUNE)
+    out = tmp_path / "o"
+    tune(data, "pid", 2, out, workers=1)
+    storage = f"sqlite:///{out / 'study.db'}"
+    optuna.load_study(study_name="auvtrack-pid", storage=storage).ask()  # as after kill -9
+    copies = [tmp_path / "a", tmp_path / "b"]
+    for c in copies:
+        shutil.copytree(out, c)
+    studies = [tune(data, "pid", 5, c, workers=1, resume=True)["study"] for c in copies]
+    states = [[t.state.name for t in s.trials] for s in studies]
+    assert states[0] == states[1] == ["COMPLETE"] * 2 + ["FAIL"] + ["COMPLETE"] * 3
+    assert [t.params for t in studies[0].trials] == [t.params for t in studies[1].trials]
+    assert "stale" in studies[0].trials[2].user_attrs["error"]
+
+
+@pytest.mark.parametrize("sig, code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_a_tune_stopped_by_a_signal_says_so_and_leaves_no_failed_trial(tmp_path, sig, code):
+    optuna = pytest.importorskip("optuna")
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(TUNE.replace("duration = 1.0", "duration = 5.0").replace("= 1\n", "= 30\n"))
+    out = tmp_path / "o"
+    args = ["tune", str(cfg), "-c", "pid", "-n", "50", "-j", "1", "--out", str(out)]
+    proc = subprocess.Popen(
+        _cli(*args), env=_env(), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+    )
+    storage = f"sqlite:///{out / 'study.db'}"
+
+    def a_trial_complete():
+        try:
+            s = optuna.load_study(study_name="auvtrack-pid", storage=storage)
+        except Exception:  # noqa: BLE001 - not created yet
+            return False
+        return any(t.state.name == "COMPLETE" for t in s.trials) and any(
+            t.state.name == "RUNNING" and len(t.params) == 3 for t in s.trials
+        )  # a trial running its cases: its three gains suggested
+
+    try:
+        _wait_for_file(proc, a_trial_complete, "a trial running after a complete one")
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == code, err
+    name = "SIGTERM" if sig == signal.SIGTERM else "SIGINT"
+    assert f"auvtrack: interrupted by {name}: " in err and "trials complete in" in err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+    study = optuna.load_study(study_name="auvtrack-pid", storage=storage)
+    states = [t.state.name for t in study.trials]
+    assert "FAIL" not in states and "RUNNING" not in states and states[-1] == "WAITING"
+    waiting = study.trials[-1].params
+    assert main([*args, "-n", str(states.count("COMPLETE") + 1), "--resume"]) == 0
+    again = optuna.load_study(study_name="auvtrack-pid", storage=storage).trials
+    assert again[len(states) - 1].state.name == "COMPLETE"
+    assert again[len(states) - 1].params == waiting  # the interrupted point ran first

@@ -841,7 +841,17 @@ def tune(
     }
     if all_:
         with _CaseProgress("tuning") as bar:
-            res = tune_all(data, trials, folder, **run, eval_samples=eval_samples, progress=bar)
+            try:
+                res = tune_all(data, trials, folder, **run, eval_samples=eval_samples, progress=bar)
+            except KeyboardInterrupt as exc:
+                bar.close()
+                name = getattr(exc, "signal_name", "SIGINT")
+                said = str(exc)  # a study's or campaign's interrupt says what is recorded
+                said = said if said.startswith("interrupted by") else f"interrupted by {name}"
+                stderr.print(
+                    f"auvtrack: {said}; rerun with --resume to go on", markup=False, soft_wrap=True
+                )
+                raise typer.Exit(143 if name == "SIGTERM" else 130) from None
         _print_rich_table(
             "Each controller tuned equally, held-out evaluation (mean [95 % CI])",
             *_compact(res["report"]["summary_table"], keep=(0, 1, 2, 6, 7)),
@@ -855,7 +865,17 @@ def tune(
         return
     assert controller is not None  # exactly one of --controller and --all, checked above
     with _CaseProgress(f"tuning {controller}") as bar:
-        res = _tune(data, controller, trials, folder, **run, progress=bar)
+        try:
+            res = _tune(data, controller, trials, folder, **run, progress=bar)
+        except KeyboardInterrupt as exc:
+            bar.close()
+            name = getattr(exc, "signal_name", "SIGINT")
+            said = str(exc)  # a study's or campaign's interrupt says what is recorded
+            said = said if said.startswith("interrupted by") else f"interrupted by {name}"
+            stderr.print(
+                f"auvtrack: {said}; rerun with --resume to go on", markup=False, soft_wrap=True
+            )
+            raise typer.Exit(143 if name == "SIGTERM" else 130) from None
     study = res["study"]
     _print_rich_table(
         f"Best of {len(study.trials)} trials: cost {res['best_value']:.5g}",

@@ -165,6 +165,9 @@ class FolderLock:
 
 def _read_holder(fd: int) -> str:
     try:
-        return os.pread(fd, 200, 0).decode("utf-8", "replace").strip()
+        text = os.pread(fd, 200, 0).decode("utf-8", "replace").strip()
     except (OSError, AttributeError):  # no pread on Windows
         return ""
+    # shared holders write over each other's line without truncating: the first line is
+    # the last one written
+    return text.splitlines()[0] if text else ""
