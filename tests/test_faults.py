@@ -362,3 +362,33 @@ def test_a_tune_stopped_by_a_signal_says_so_and_leaves_no_failed_trial(tmp_path,
     again = optuna.load_study(study_name="auvtrack-pid", storage=storage).trials
     assert again[len(states) - 1].state.name == "COMPLETE"
     assert again[len(states) - 1].params == waiting  # the interrupted point ran first
+
+
+# --- values the bounds do not cover: one line naming the field, before any work ------------
+
+
+@pytest.mark.parametrize(
+    "changes, field",
+    [
+        ({"x_g": 1e200}, "vehicle.x_g"),
+        ({"x_g": -1e160}, "vehicle.x_g"),
+        ({"rigid_body_mass": 1e200, "inertia_z": 1e200, "x_g": 1.0}, "vehicle.inertia_z"),
+    ],
+)
+def test_a_vehicle_whose_inertia_overflows_is_refused_by_name(changes, field):
+    from auvtrack.vehicles import paper_auv
+
+    with pytest.raises(ConfigError, match=rf"^{field}: "):
+        paper_auv().replace(**changes)
+
+
+def test_x_g_1e200_in_a_run_config_and_a_sweep_set_is_one_line(tmp_path, capsys):
+    cfg = tmp_path / "v.toml"
+    cfg.write_text("[vehicle]\nx_g = 1e200\n")
+    assert main(["run", str(cfg), "--out", str(tmp_path / "r")]) == 2
+    _one_line_error(capsys, "vehicle.x_g: ")
+    cfg.write_text("[simulation]\nduration = 0.5\n")
+    args = ["sweep", str(cfg), "--set", "vehicle.x_g=0.0,1e200", "--out", str(tmp_path / "s")]
+    code = main([*args, "-j", "1"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and "vehicle.x_g" in err and "\n" not in err and "Traceback" not in err

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -143,8 +144,15 @@ class Vehicle:
                 raise ConfigError(
                     f"vehicle.added_mass[{i}][{i}]: must be non-negative, got {m_a[i, i]}"
                 )
+        # products, not powers: a float ** that overflows raises (x_g = 1e200), a product
+        # gives inf, refused here by name
+        if not math.isfinite(m * x_g * x_g):
+            raise ConfigError(
+                f"vehicle.x_g: m x_g^2 overflows (x_g = {x_g} m, m = {m} kg); give the "
+                f"centre of gravity in metres"
+            )
         m_rb = np.array([[m, 0.0, 0.0], [0.0, m, m * x_g], [0.0, m * x_g, i_z]])
-        if m * i_z - (m * x_g) ** 2 <= 0:
+        if i_z - m * x_g * x_g <= 0:  # m I_z - (m x_g)^2 > 0, divided by m > 0
             raise ConfigError(
                 f"vehicle.inertia_z: M_RB is not positive definite: I_z = {i_z} "
                 f"must exceed m x_g^2 = {m * x_g**2}"
