@@ -392,3 +392,23 @@ def test_x_g_1e200_in_a_run_config_and_a_sweep_set_is_one_line(tmp_path, capsys)
     code = main([*args, "-j", "1"])
     err = capsys.readouterr().err.strip()
     assert code == 2 and "vehicle.x_g" in err and "\n" not in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize(
+    "points, field",
+    [
+        ([[0, 0], [1e300, 1e300]], r"reference\.waypoints\[1\]: "),
+        ([[0, 0], [1e9, 0], [1e9, 1e-9]], r"reference\.waypoints\[1\]: coordinates at most"),
+        ([[0, 0], [1e6, 0], [1e6, 1e-12]], r"reference\.waypoints\[2\]: .* too close"),
+        ([[0, 0], [1.0, 0], [1.0, 1e-12]], r"reference\.waypoints\[2\]: "),
+    ],
+)
+def test_waypoints_the_spline_cannot_take_are_refused_by_name(tmp_path, capsys, points, field):
+    from auvtrack.references import WaypointReference
+
+    with pytest.raises(ConfigError, match="^" + field):
+        WaypointReference(waypoints=points)
+    cfg = tmp_path / "w.toml"
+    cfg.write_text(f'[reference]\nkind = "waypoints"\nwaypoints = {json.dumps(points)}\n')
+    assert main(["run", str(cfg), "--out", str(tmp_path / "r")]) == 2
+    _one_line_error(capsys, field.replace("\\", "").split(" ")[0])

@@ -27,6 +27,14 @@ _ANCHORS = 256  # heading anchors per spline piece
 _TOL = 1e-13  # Newton: stop when every miss is below _TOL * path length [m]
 _TABLE_TOL = 1e-10  # largest position error [m] per metre of path of the u(s) table
 _MIN_RATE = 1e-2  # smallest |dp/du| accepted (|dp/du| ~ 1 for a chord-length spline)
+# Largest |x|, |y| of a waypoint [m]: 10 000 km, a quarter of the Earth's circumference,
+# far past where a flat horizontal plane means anything; the chord lengths (hypot) and
+# the spline's squares overflow near 1e154 and 1e300.
+_MAX_COORD = 1e7
+# Smallest chord between consecutive waypoints, as a fraction of the path length: the
+# knots are cumulative chord lengths, and a chord near the float spacing of the total
+# (1e-9 m after 1e9 m) makes two knots equal and the spline undefined.
+_MIN_CHORD = 1e-9
 
 
 def _waypoint_array(value) -> np.ndarray:
@@ -47,6 +55,12 @@ def _waypoint_array(value) -> np.ndarray:
         raise ConfigError(
             f"reference.waypoints[{bad[0]}]: must be finite, got {arr[bad[0]].tolist()}"
         )
+    far = np.flatnonzero(np.any(np.abs(arr) > _MAX_COORD, axis=1))
+    if far.size:
+        raise ConfigError(
+            f"reference.waypoints[{far[0]}]: coordinates at most {_MAX_COORD:g} m, got "
+            f"{arr[far[0]].tolist()}"
+        )
     chord = np.hypot(*np.diff(arr, axis=0).T)
     same = np.flatnonzero(chord == 0.0)
     if same.size:
@@ -54,6 +68,15 @@ def _waypoint_array(value) -> np.ndarray:
         raise ConfigError(
             f"reference.waypoints[{k}]: repeats waypoint {k - 1} "
             f"{arr[k].tolist()}; consecutive waypoints must differ"
+        )
+    length = float(chord.sum())
+    close = np.flatnonzero(chord < _MIN_CHORD * length)
+    if close.size:
+        k = int(close[0]) + 1
+        raise ConfigError(
+            f"reference.waypoints[{k}]: {chord[k - 1]:.3g} m from waypoint {k - 1}, too "
+            f"close on a path of {length:.3g} m (consecutive waypoints at least "
+            f"{_MIN_CHORD:g} of the path length apart)"
         )
     return arr
 
@@ -88,15 +111,16 @@ class WaypointReference(Reference):
     Parameters
     ----------
     waypoints : (n, 2)
-        [x, y] [m], n >= 2, consecutive waypoints distinct.
+        [x, y] [m], n >= 2, each coordinate at most 1e7 m in magnitude, consecutive
+        waypoints at least 1e-9 of the path length apart.
     speed : float
         Speed along the path [m/s], positive.
 
     Raises
     ------
     ConfigError
-        Too few or repeated waypoints, or waypoints that make the spline stop and
-        turn back (a reversal: |dp/du| below 0.01).
+        Too few, too far, repeated or too close waypoints, or waypoints that make the
+        spline stop and turn back (a reversal: |dp/du| below 0.01).
     """
 
     waypoints: tuple = ((0.0, 0.0), (20.0, 0.0), (30.0, 10.0), (30.0, 30.0))
