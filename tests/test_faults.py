@@ -412,3 +412,31 @@ def test_waypoints_the_spline_cannot_take_are_refused_by_name(tmp_path, capsys, 
     cfg.write_text(f'[reference]\nkind = "waypoints"\nwaypoints = {json.dumps(points)}\n')
     assert main(["run", str(cfg), "--out", str(tmp_path / "r")]) == 2
     _one_line_error(capsys, field.replace("\\", "").split(" ")[0])
+
+
+def _track(rows):
+    return "t,x,y,psi\n" + "".join(",".join(map(str, r)) + "\n" for r in rows)
+
+
+_ROWS = [[0.1 * i, 0.5 * i, 0.0, 0.0] for i in range(10)]
+
+
+@pytest.mark.parametrize(
+    "text, where",
+    [
+        (_track(_ROWS[:5] + [[0.5, 1e300, 0.0, 0.0]] + _ROWS[6:]), "line 7, column x: "),
+        (_track(_ROWS[:3] + [[0.3, 0.0, -1e300, 0.0]] + _ROWS[4:]), "line 5, column y: "),
+        (_track(_ROWS[:2] + [[0.2, 0.0, 0.0, 1e300]] + _ROWS[3:]), "line 4, column psi: "),
+        (_track(_ROWS[:9] + [[1e300, 0.0, 0.0, 0.0]]), "line 11, column t: "),
+        (_track(_ROWS[:4]) + "0.4," + "9" * 140_000 + ",0,0\n" + _track(_ROWS[5:])[10:], "line 6"),
+    ],
+    ids=["x", "y", "psi", "t", "field-over-131072"],
+)
+def test_a_csv_track_with_values_or_fields_beyond_reason_is_one_line(tmp_path, capsys, text, where):
+    track = tmp_path / "track.csv"
+    track.write_text(text)
+    cfg = tmp_path / "c.toml"
+    cfg.write_text('[simulation]\nduration = 0.5\n[reference]\nkind = "csv"\npath = "track.csv"\n')
+    assert main(["run", str(cfg), "--out", str(tmp_path / "r")]) == 2
+    err = _one_line_error(capsys, "reference.path: ")
+    assert where in err

@@ -6,6 +6,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+MAX_POSITION = 1e7
+"""Largest |x|, |y| of a waypoint or a recorded track [m]: 10 000 km, a quarter of the
+Earth's circumference, far past where a flat horizontal plane means anything; chord
+lengths and the splines' squares overflow near 1e154 and 1e300."""
+
 
 @dataclass(frozen=True)
 class ReferenceSample:

@@ -12,13 +12,24 @@ import numpy as np
 
 from .._validation import ConfigError
 from ..io import NotReadable, read_regular
-from .base import Reference, ReferenceSample
+from .base import MAX_POSITION, Reference, ReferenceSample
 
 MAX_TRACK_BYTES = 256 * 2**20
 """Largest CSV track read (256 MiB, millions of rows)."""
 
 MIN_ROWS = 5  # make_smoothing_spline needs at least 5 points
 _COLUMNS = ("t", "x", "y")
+# Largest |value| of a column, in the column's unit: x, y as waypoints; t up to 1e13 s
+# takes a logger's epoch clock in seconds or milliseconds; psi up to 1e5 rad (16 000
+# turns, unwrapped). Beyond them the splines' sums of squares overflow (1e300: warnings,
+# then a run that "diverged").
+_MAX_ABS = {
+    "t": 1e13,
+    "x": MAX_POSITION,
+    "y": MAX_POSITION,
+    "psi": 1e5,
+    "psi_deg": 1e5 * 180 / math.pi,
+}
 
 
 def _fail(path, msg: str):
@@ -42,9 +53,10 @@ def read_track(path) -> tuple[np.ndarray, np.ndarray]:
     Raises
     ------
     ConfigError
-        ``reference.path: <file>: <reason>``: unreadable file, missing column, a cell that
-        is not a finite number, fewer than 5 rows, or a time column that does not
-        increase strictly.
+        ``reference.path: <file>: <reason>``: unreadable file, a line that is not CSV,
+        missing column, a cell that is not a finite number or beyond its bound (|x|,
+        |y| <= 1e7 m, |t| <= 1e13 s, |psi| <= 1e5 rad), fewer than 5 rows, or a time
+        column that does not increase strictly.
     """
     try:  # a regular file only: a FIFO would block the read forever
         text = read_regular(path, max_bytes=MAX_TRACK_BYTES).decode("utf-8-sig")
@@ -64,7 +76,11 @@ def read_track(path) -> tuple[np.ndarray, np.ndarray]:
     ]
     if not lines:
         _fail(path, "empty, expected a header t, x, y, psi and rows")
-    rows = list(csv.reader([ln for _, ln in lines]))
+    reader = csv.reader([ln for _, ln in lines])
+    try:
+        rows = list(reader)
+    except csv.Error as exc:  # e.g. a field over csv's limit of 131072 characters
+        _fail(path, f"line {lines[reader.line_num - 1][0]}: not a CSV row ({exc})")
     header = [h.strip().lower() for h in rows[0]]
     heading = "psi" if "psi" in header else "psi_deg"
     for name in _COLUMNS + (heading,):
@@ -85,6 +101,12 @@ def read_track(path) -> tuple[np.ndarray, np.ndarray]:
                 _fail(path, f"line {lineno}, column {name}: expected a number, got {cell!r}")
             if not math.isfinite(value):
                 _fail(path, f"line {lineno}, column {name}: must be finite, got {cell!r}")
+            if abs(value) > _MAX_ABS[name]:
+                _fail(
+                    path,
+                    f"line {lineno}, column {name}: at most {_MAX_ABS[name]:.6g} in "
+                    f"magnitude, got {cell[:40]!r}",
+                )
             data[r, c] = value
     if data.shape[0] < MIN_ROWS:
         _fail(

@@ -17,7 +17,7 @@ import numpy as np
 
 from .._validation import ConfigError, scalar
 from . import _heading
-from .base import Reference, ReferenceSample
+from .base import MAX_POSITION, Reference, ReferenceSample
 
 _SUB = 16  # first try: sub-intervals per spline piece in the arc-length table
 _MAX_SUB = 1024  # refine the table up to this many until u(s) meets _TABLE_TOL
@@ -27,10 +27,6 @@ _ANCHORS = 256  # heading anchors per spline piece
 _TOL = 1e-13  # Newton: stop when every miss is below _TOL * path length [m]
 _TABLE_TOL = 1e-10  # largest position error [m] per metre of path of the u(s) table
 _MIN_RATE = 1e-2  # smallest |dp/du| accepted (|dp/du| ~ 1 for a chord-length spline)
-# Largest |x|, |y| of a waypoint [m]: 10 000 km, a quarter of the Earth's circumference,
-# far past where a flat horizontal plane means anything; the chord lengths (hypot) and
-# the spline's squares overflow near 1e154 and 1e300.
-_MAX_COORD = 1e7
 # Smallest chord between consecutive waypoints, as a fraction of the path length: the
 # knots are cumulative chord lengths, and a chord near the float spacing of the total
 # (1e-9 m after 1e9 m) makes two knots equal and the spline undefined.
@@ -55,10 +51,10 @@ def _waypoint_array(value) -> np.ndarray:
         raise ConfigError(
             f"reference.waypoints[{bad[0]}]: must be finite, got {arr[bad[0]].tolist()}"
         )
-    far = np.flatnonzero(np.any(np.abs(arr) > _MAX_COORD, axis=1))
+    far = np.flatnonzero(np.any(np.abs(arr) > MAX_POSITION, axis=1))
     if far.size:
         raise ConfigError(
-            f"reference.waypoints[{far[0]}]: coordinates at most {_MAX_COORD:g} m, got "
+            f"reference.waypoints[{far[0]}]: coordinates at most {MAX_POSITION:g} m, got "
             f"{arr[far[0]].tolist()}"
         )
     chord = np.hypot(*np.diff(arr, axis=0).T)
