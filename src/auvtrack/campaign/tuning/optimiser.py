@@ -167,7 +167,6 @@ def _storage(db: Path):
     """Optuna's storage of ``db``, or a :class:`ConfigError` naming the file when it is not
     a study (a directory, a corrupt or truncated file) instead of sqlalchemy's traceback."""
     import optuna  # deferred: optional (auvtrack[tune]) and slow to import
-    import sqlalchemy.exc  # deferred: optuna's dependency, slow to import
 
     if db.is_dir():
         raise ConfigError(f"--out: {db} is a directory, not an Optuna study; remove it")
@@ -177,7 +176,11 @@ def _storage(db: Path):
         )
         for summary in storage.get_all_studies():  # reads every table a study needs
             storage.get_all_trials(summary._study_id, deepcopy=False)
-    except (sqlalchemy.exc.SQLAlchemyError, RuntimeError) as exc:
+    except Exception as exc:
+        # sqlalchemy's errors (optuna's storage) by their module, so that sqlalchemy is
+        # not imported here; RuntimeError: a schema of another optuna version
+        if not (type(exc).__module__.startswith("sqlalchemy") or isinstance(exc, RuntimeError)):
+            raise
         reason = str(getattr(exc, "orig", None) or exc).splitlines()[0]
         raise ConfigError(
             f"--out: {db} is not a readable Optuna study ({reason}); move it away or "
