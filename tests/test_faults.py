@@ -150,6 +150,17 @@ def test_a_resume_without_campaign_json_but_with_rows_is_refused(tmp_path):
     assert len((tmp_path / "samples.jsonl").read_text().splitlines()) == 2  # nothing lost
 
 
+@pytest.mark.parametrize("garbage", ["[1,", "[1, 2]", ""])
+def test_a_garbage_campaign_json_on_resume_is_one_line(tmp_path, capsys, garbage):
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(CAMPAIGN)
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "campaign.json").write_text(garbage)
+    assert main(["campaign", str(cfg), "--out", str(out), "--resume", "-j", "1"]) == 2
+    assert "campaign.json is unreadable" in _one_line_error(capsys, "--resume: ")
+
+
 def _without(*keys):
     return lambda row: {k: v for k, v in row.items() if k not in keys}
 
