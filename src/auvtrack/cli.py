@@ -823,7 +823,8 @@ def tune(
     data = read_toml(config)
     if all_ == (controller is not None):
         raise _bad_input("tune: give exactly one of --controller NAME or --all")
-    # no folder lock: several processes (or machines) may add trials to one study.db
+    # the CLI takes no lock here: tune holds the folder lock itself (exclusive while it makes a
+    # study, shared by resumes, so several processes may add trials to one study.db)
     folder, _ = _prepare_out(out, "auvtrack tune", lock=False)
     start = time.perf_counter()
     run: dict[str, Any] = {

@@ -1,7 +1,7 @@
 """Tune a controller's gains with Optuna on a fixed set of training samples.
 
 The search space is the controller's declared option bounds (:func:`search_space`,
-from each option's ``search`` interval in ``controllers/options.py``);
+from each option's ``search`` interval in ``controllers/options/``);
 the sampler is TPE, seeded. Each trial runs the controller with the suggested
 options on the same ``n`` training samples, drawn like a campaign's but from
 the training stream (:data:`~auvtrack.campaign.draws.TRAINING`), so no held-out

@@ -14,7 +14,7 @@ __all__ = ["defaults_in_space", "search_space"]
 def search_space(kind: str) -> dict[str, tuple]:
     """Option -> (low, high, log, integer) of controller ``kind``: its declared search bounds.
 
-    From each option's ``search`` interval (``controllers/options.py``). A vector
+    From each option's ``search`` interval (``controllers/options/``). A vector
     option is searched as one number for all three channels; one whose default
     differs per channel (e.g. ``initial_inertia``), and a nullable option whose
     default is None (resolved by a rule), are held at their defaults. The scale is
