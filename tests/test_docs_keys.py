@@ -31,6 +31,7 @@ import auvtrack.campaign
 import auvtrack.metrics
 from auvtrack import ConfigError
 from auvtrack.campaign import parse_campaign, parse_uncertainty
+from auvtrack.campaign.tune import parse_tune
 from auvtrack.config import REFERENCE_KINDS, parse_config
 from auvtrack.controllers import CONTROLLERS, PYTHON_CONTROLLERS
 from auvtrack.vehicles import PRESETS
@@ -39,7 +40,7 @@ ROOT = Path(__file__).resolve().parents[1]
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 
 # the tables of a campaign file; every other table is a run config's
-CAMPAIGN_TABLES = ("campaign", "uncertainty")
+CAMPAIGN_TABLES = ("campaign", "uncertainty", "tune")
 # a TOML block with one of these tables is a pyproject.toml, not a config
 PYPROJECT_TABLES = ("project", "build-system", "tool")
 # a dotted name ending so is a file (campaign.toml, metrics.json), not a key
@@ -97,6 +98,8 @@ def key_problem(path: tuple[str, ...], context: dict[str, str] | None = None) ->
             return None
         if section == "campaign":
             return _unknown(lambda: parse_campaign({"campaign": {path[1]: NO_VALUE}}))
+        if section == "tune":
+            return _unknown(lambda: parse_tune({"tune": {path[1]: NO_VALUE}}))
         return _unknown(lambda: parse_uncertainty({path[1]: NO_VALUE}))
     if section in ("reference", "controller") and len(path) == 2 and path[1] != "kind":
         if section in context:
@@ -180,7 +183,7 @@ def toml_problems(block: str) -> list[str]:
 
 DOTTED = re.compile(
     r"(?<![\w./-])(simulation|vehicle|current|initial|reference|controller|sensor_noise|"
-    r"metrics|waves|disturbance|actuators|campaign|uncertainty)"
+    r"metrics|waves|wind|disturbance|actuators|campaign|uncertainty)"
     r"((?:\.[a-z_][a-z0-9_]*)+)(?![\w(-])"
 )
 BRACKETED = re.compile(r"^\[([a-z_]+(?:\.[a-z_]+)*)\](?:\s+([a-z_][a-z0-9_]*))?")
@@ -302,6 +305,9 @@ sample = 200
 
 [uncertainty]
 mass_scales = { dist = "uniform", low = 0.8, high = 1.2 }
+
+[tune]
+effort_weigth = 1e-6
 ```
 """
 
@@ -316,6 +322,7 @@ def test_wrong_names_are_found():
         "campaign.controllers: 'lorl'",
         "[campaign] sample",
         "[uncertainty] mass_scales",
+        "[tune] effort_weigth",
         "`[metrics] t_zero`",
         "`[wavez]`",
         "controller.feedbak_gain",
@@ -340,6 +347,7 @@ def test_right_names_pass():
         ('"lorl"', '"l-orl"'),
         ("sample =", "samples ="),
         ("mass_scales", "mass_scale"),
+        ("effort_weigth", "effort_weight"),
         ("t_zero", "t0"),
         ("wavez", "waves"),
         ("feedbak_gain", "feedback_gain"),
