@@ -92,7 +92,7 @@ def _pixel_box(ax, dpi: float) -> tuple[float, float] | None:
 
     Placed as its draw places it: an inset by its locator (its parent may have moved
     since it was made), then shrunk to its aspect ratio, if fixed."""
-    fig = ax.get_figure(root=False)
+    fig = ax.figure  # the (Sub)Figure it is on (get_figure(root=False) needs matplotlib 3.10)
     locator = ax.get_axes_locator()
     try:
         ax.apply_aspect(locator(ax, None) if locator is not None else None)
