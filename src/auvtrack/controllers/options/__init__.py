@@ -15,12 +15,11 @@ from that one declaration:
   (options by name, derived quantities as :class:`Entry`) and gives each an offset;
 * the options table of the documentation: :meth:`Options.markdown_table`.
 
-One module per concern: :mod:`.option` (the declaration and its checks),
-:mod:`.collection` (:class:`Options`), :mod:`.packing` (:class:`Layout`, :class:`Entry`),
-:mod:`.schema` (the pydantic model; pydantic is imported when a model is first built, not
-by ``import auvtrack``), :mod:`.docs` (the tables and the generated reference of
-docs/controllers.md) and :mod:`.shared` (options many controllers share). This package
-gathers their public names.
+The declaration itself (:class:`Option`, :class:`Options`, :class:`Layout`,
+:class:`Entry`) lives in :mod:`auvtrack.options`, below the controllers and the
+environment, which both declare with it; this package re-exports it and adds
+:mod:`.docs` (the generated reference of docs/controllers.md) and :mod:`.shared`
+(options many controllers share).
 
 Validity bounds (``gt``, ``ge``, ``lt``, ``le``) are hard limits: a value outside is
 refused with one line naming the option. They are finite for every number, so
@@ -30,10 +29,8 @@ closed interval a tuner searches within, a subset of the validity bounds; option
 without it (the plant's limits, the sample time) are not tuning knobs.
 """
 
-from .collection import Options
+from ...options import KINDS, Entry, Layout, Option, Options
 from .docs import BEGIN_MARK, END_MARK, options_reference, update_reference
-from .option import KINDS, Option
-from .packing import Entry, Layout
 from .shared import (
     INITIAL_WEIGHTS,
     NOMINAL_INERTIA,

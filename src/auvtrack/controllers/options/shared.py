@@ -5,9 +5,8 @@ RBF basis."""
 from __future__ import annotations
 
 from ..._validation import ConfigError
+from ...options import Option, Options
 from ..rbf import GaussianBasis
-from .collection import Options
-from .option import Option
 
 __all__ = [
     "SAMPLE_TIME",

@@ -12,7 +12,7 @@ import difflib
 import inspect
 from dataclasses import replace
 
-from ..._validation import ConfigError
+from .._validation import ConfigError
 from .docs import markdown_table, numpydoc
 from .option import Option
 from .packing import Entry, Layout
