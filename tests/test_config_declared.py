@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 
+import auvtrack.config.effects
 from auvtrack import ConfigError
 from auvtrack.config import (
     REFERENCE_KINDS,
@@ -30,7 +31,9 @@ from auvtrack.config import (
     resolved_toml,
 )
 from auvtrack.config.declared import Declared, section_keys, section_model
+from auvtrack.config.effects import EFFECT_SECTIONS
 from auvtrack.controllers.options import Option, Options
+from auvtrack.environment.registry import EFFECTS
 
 ROOT = Path(__file__).resolve().parents[1]
 DECLARED = {
@@ -42,6 +45,7 @@ DECLARED = {
     "waves": WavesConfig,
     "disturbance": DisturbanceSeriesConfig,
     "actuators": ActuatorsConfig,
+    **EFFECT_SECTIONS,  # one per registered effect that declares its keys (the wind)
 }
 DECLARED_REFERENCES = {
     "sine": SineConfig,
@@ -207,3 +211,14 @@ def test_round_trip_of_the_declared_sections():
     assert parse_config(tomllib.loads(resolved_toml(c))) == c
     assert c.initial.position == [1.0, 2.0]
     assert c.current.speed == 0.2
+
+
+def test_every_registered_effect_with_keys_has_its_section():
+    declaring = [e for e in EFFECTS if e.options is not None]
+    assert list(EFFECT_SECTIONS) == [e.name for e in declaring] and "wind" in EFFECT_SECTIONS
+    for effect in declaring:
+        model = EFFECT_SECTIONS[effect.name]
+        assert model.declaration.names() == ["enabled", *effect.options.names()]
+        assert Config.model_fields[effect.name].annotation is model
+    # bound by its name in its module, so a config pickles by reference
+    assert auvtrack.config.effects.WindConfig is EFFECT_SECTIONS["wind"]

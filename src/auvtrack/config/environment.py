@@ -1,5 +1,5 @@
-"""``[waves]``, ``[disturbance]``, ``[wind]`` and ``[actuators]``: the plant's environment,
-and building it.
+"""``[waves]``, ``[disturbance]`` and ``[actuators]``: the plant's environment, and building
+it (with the sections of the registered effects, :mod:`.effects`).
 
 Writing a ``[waves]`` or ``[disturbance]`` table switches it on (``enabled`` defaults
 to true there); without the table it is off. See :mod:`auvtrack.environment` and
@@ -22,8 +22,9 @@ import numpy as np
 from .._validation import ConfigError
 from ..actuators import ActuatorDynamics
 from ..controllers.options import Option, Options
-from ..environment import DisturbanceSeries, Environment, Waves, Wind
+from ..environment import DisturbanceSeries, Environment, Waves
 from .declared import Declared, section_model
+from .effects import EFFECT_SECTIONS
 from .fields import _rad
 
 
@@ -87,32 +88,6 @@ ACTUATORS = Options(
 """The keys of ``[actuators]`` (its ``tau_max`` is resolved into ``[vehicle]``)."""
 
 
-def _non_negative(name: str, default, doc: str, unit: str = "") -> Option:
-    return Option(name, default, unit=unit, doc=doc, ge=0, bounded=False)
-
-
-WIND = Options(
-    Option("enabled", False, doc="add the wind force (on when [wind] is given)"),
-    _non_negative("speed", 0.0, "mean wind speed V_w [m/s]", "m/s"),
-    Option(
-        "direction_deg",
-        0.0,
-        unit="deg",
-        doc="direction the wind blows toward, from x toward y [deg]",
-        bounded=False,  # an angle: any value is a direction
-    ),
-    _non_negative("gust_std", 0.0, "standard deviation of the gusts [m/s]", "m/s"),
-    _positive("gust_time_constant", 5.0, "time constant of the gusts [s]", "s"),
-    _non_negative("frontal_area", 1.0, "frontal projected area A_Fw [m^2]", "m^2"),
-    _non_negative("lateral_area", 1.0, "lateral projected area A_Lw [m^2]", "m^2"),
-    _non_negative("length", 1.0, "length overall L_oa [m]", "m"),
-    _non_negative(
-        "coefficients", [0.7, 0.8, 0.1], "c_x, c_y, c_n of Fossen's simple wind coefficients"
-    ),
-    _positive("air_density", 1.225, "air density rho_a [kg/m^3]", "kg/m^3"),
-)
-"""The keys of ``[wind]`` (Fossen 2021, §10.1.1; :mod:`auvtrack.environment.wind`)."""
-
 if TYPE_CHECKING:
 
     class WavesConfig(Declared):
@@ -123,9 +98,6 @@ if TYPE_CHECKING:
 
     class ActuatorsConfig(Declared):
         """``[actuators]``: first-order thrust lag and rate limits, beyond eq. (2)."""
-
-    class WindConfig(Declared):
-        """``[wind]``: a mean wind plus gusts on the above-water hull (Fossen 2021, §10.1)."""
 
 else:
     WavesConfig = section_model(
@@ -144,12 +116,6 @@ else:
         "ActuatorsConfig",
         ACTUATORS,
         "``[actuators]``: first-order thrust lag and rate limits, beyond eq. (2).",
-        __name__,
-    )
-    WindConfig = section_model(
-        "WindConfig",
-        WIND,
-        "``[wind]``: a mean wind plus gusts on the above-water hull (Fossen 2021, §10.1).",
         __name__,
     )
 
@@ -175,9 +141,9 @@ def move_tau_max(data: dict) -> dict:
 
 
 def switch_on_given(data: dict) -> dict:
-    """``enabled`` defaults to true in a ``[waves]``, ``[disturbance]`` or ``[wind]`` table
-    that is given."""
-    for key in ("waves", "disturbance", "wind"):
+    """``enabled`` defaults to true in a ``[waves]`` or ``[disturbance]`` table that is
+    given, and in the table of every registered effect (:data:`.effects.EFFECT_SECTIONS`)."""
+    for key in ("waves", "disturbance", *EFFECT_SECTIONS):
         if isinstance(data.get(key), dict) and "enabled" not in data[key]:
             data = dict(data)
             data[key] = {"enabled": True, **data[key]}
@@ -199,9 +165,10 @@ def build_environment(
     waves: WavesConfig,
     dist: DisturbanceSeriesConfig,
     act: ActuatorsConfig,
-    wind: WindConfig | None = None,
+    effects: tuple = (),
 ):
-    """The :class:`~auvtrack.environment.Environment` of the tables, or None when idle."""
+    """The :class:`~auvtrack.environment.Environment` of the tables, or None when idle;
+    ``effects`` the settings of further registered effects (:func:`.effects.effect_settings`)."""
     w = None
     if waves.enabled:
         w = Waves(
@@ -223,24 +190,11 @@ def build_environment(
         time_constant=np.asarray(act.time_constant, dtype=float),
         rate_limit=np.array([math.inf if r == 0 else r for r in act.rate_limit], dtype=float),
     )
-    wd = None
-    if wind is not None and wind.enabled:
-        wd = Wind(
-            speed=wind.speed,
-            direction=_rad(wind.direction_deg),
-            gust_std=wind.gust_std,
-            gust_time_constant=wind.gust_time_constant,
-            frontal_area=wind.frontal_area,
-            lateral_area=wind.lateral_area,
-            length=wind.length,
-            coefficients=tuple(wind.coefficients),
-            air_density=wind.air_density,
-        )
     env = Environment(
         waves=w,
         disturbance=d,
         actuators=None if a.ideal else a,
-        effects=() if wd is None else (wd,),
+        effects=tuple(effects),
     )
     return env if env.active else None
 
@@ -249,7 +203,6 @@ __all__ = [
     "WavesConfig",
     "DisturbanceSeriesConfig",
     "ActuatorsConfig",
-    "WindConfig",
     "build_environment",
     "move_tau_max",
     "switch_on_given",

@@ -15,6 +15,7 @@ from ..sensors import SensorNoise
 from ..sim.simulate import check_run_size
 from .controller import _controller_class, _make_controller
 from .current import CurrentConfig, build_current
+from .effects import effect_settings
 from .environment import build_environment, resolve_files
 from .errors import _pydantic_message, _reject_nonfinite
 from .fields import _plain, _rad
@@ -220,7 +221,9 @@ def build(config: Config | dict | None = None) -> Scenario:
         initial_velocity=tuple(ini.velocity),
         sensor_noise=noise,
         current=build_current(cfg.current),
-        environment=build_environment(cfg.waves, cfg.disturbance, cfg.actuators, cfg.wind),
+        environment=build_environment(
+            cfg.waves, cfg.disturbance, cfg.actuators, effect_settings(cfg)
+        ),
         seed=sim.seed,
         record_every=sim.record_every,
         divergence_bound=sim.divergence_bound,

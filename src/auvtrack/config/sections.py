@@ -2,20 +2,20 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import Field, create_model, field_validator, model_validator
 
 from ..controllers.options import Option, Options
 from ..sensors import HOLD_NAMES
 from .controller import ControllerConfig
 from .current import CurrentConfig
 from .declared import Declared, section_model
+from .effects import EFFECT_SECTIONS
 from .environment import (
     ActuatorsConfig,
     DisturbanceSeriesConfig,
     WavesConfig,
-    WindConfig,
     move_tau_max,
     switch_on_given,
 )
@@ -154,8 +154,9 @@ class SensorNoiseConfig(_Section):
         return float(v)
 
 
-class Config(_Section):
-    """A whole, validated and resolved configuration. Build with :func:`parse_config`."""
+class _Sections(_Section):
+    """The sections of :class:`Config` written here; those of the registered environment
+    effects are added to it from the registry (:data:`.effects.EFFECT_SECTIONS`)."""
 
     simulation: SimulationConfig = Field(default_factory=SimulationConfig)
     vehicle: VehicleConfig = Field(default_factory=VehicleConfig)
@@ -168,7 +169,6 @@ class Config(_Section):
     waves: WavesConfig = Field(default_factory=WavesConfig)
     disturbance: DisturbanceSeriesConfig = Field(default_factory=DisturbanceSeriesConfig)
     actuators: ActuatorsConfig = Field(default_factory=ActuatorsConfig)
-    wind: WindConfig = Field(default_factory=WindConfig)
 
     @model_validator(mode="before")
     @classmethod
@@ -192,3 +192,25 @@ class Config(_Section):
             data = dict(data)
             data["reference"] = {"kind": "sine", **data["reference"]}
         return data
+
+
+_CONFIG_DOC = "A whole, validated and resolved configuration. Build with :func:`parse_config`."
+
+if TYPE_CHECKING:
+
+    class Config(_Sections):
+        """A whole, validated and resolved configuration. Build with :func:`parse_config`."""
+
+        # the sections of the registered effects are made at run time: for the type checker
+        def __getattr__(self, name: str) -> Any: ...
+
+else:
+    Config = create_model(
+        "Config",
+        __base__=_Sections,
+        __doc__=_CONFIG_DOC,
+        __module__=__name__,
+        **{
+            title: (model, Field(default_factory=model)) for title, model in EFFECT_SECTIONS.items()
+        },
+    )

@@ -9,6 +9,7 @@ from pydantic import BaseModel
 
 from .._version import __version__
 from .controller import _controller_class
+from .effects import EFFECT_SECTIONS
 from .fields import _plain
 from .loading import parse_config
 from .sections import Config
@@ -63,7 +64,8 @@ def resolved_toml(config: Config) -> str:
     declared = _controller_class(ctrl.kind).options  # every option's comment, declared once
     comments = {o.name: o.comment() for o in declared}
     out += _section_lines("controller", ctrl, {"kind": ctrl.kind, **ctrl.options}, comments) + [""]
-    for title in ("sensor_noise", "metrics", "waves", "disturbance", "actuators", "wind"):
+    # then the section of every registered effect that declares one, in the registry's order
+    for title in ("sensor_noise", "metrics", "waves", "disturbance", "actuators", *EFFECT_SECTIONS):
         model = getattr(cfg, title)
         out += _section_lines(title, model, model.model_dump()) + [""]
     return "\n".join(out)

@@ -10,7 +10,11 @@ current) and the actuator dynamics; their forces add up, in that order, into the
 environment force tau_env beside the applied input of eq. (1).
 
 A new effect is one module that defines its settings class and its :class:`Effect`,
-and one line in :mod:`.registry`.
+and one line in :mod:`.registry`. An effect that declares ``options`` (the keys of its
+config section, as :class:`~auvtrack.options.Option` declarations) and ``from_section``
+(its settings from the resolved section) also gets a ``[name]`` section of the config:
+validated, switched on when given, built by the loader and written to the resolved TOML,
+all derived from the registry by :mod:`auvtrack.config.effects`.
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from .._layout import Fields
+from ..options import Options
 
 __all__ = ["Effect"]
 
@@ -58,6 +63,17 @@ class Effect:
     active : callable, optional
         ``active(settings) -> bool``; an inactive effect is left out of the kernel (a
         calm wind is no wind). Default: always active.
+    options : Options, optional
+        The keys of its config section ``[name]``, besides ``enabled`` (every such
+        section has it: off by default, on when the table is given). Without it the
+        effect has no section of its own (the waves and the disturbance series keep
+        their hand-made ones).
+    from_section : callable, optional
+        ``from_section(section) -> settings``: its settings (of type ``kind``) from the
+        resolved section, whose keys are attributes (``section.speed``). Required with
+        ``options``.
+    section_doc : str
+        One line saying what the section is, the docstring of its config model.
     """
 
     name: str
@@ -70,6 +86,13 @@ class Effect:
     force_along: Callable[..., Any]
     series: Callable[[Any], dict] | None = None
     active: Callable[[Any], bool] | None = None
+    options: Options | None = None
+    from_section: Callable[[Any], Any] | None = None
+    section_doc: str = ""
+
+    def __post_init__(self):
+        if (self.options is None) != (self.from_section is None):
+            raise ValueError(f"effect {self.name}: options and from_section come together")
 
     def is_active(self, settings) -> bool:
         """True when ``settings`` act on the vehicle (see ``active``)."""

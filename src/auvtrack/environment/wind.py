@@ -48,6 +48,7 @@ from numba import njit
 from .. import _jit_cache  # noqa: F401 - numba's cache directory, before the first decorator
 from .._layout import Fields
 from .._validation import ConfigError, scalar, vector
+from ..options import Option, Options
 from .effects import Effect
 
 WIND_STREAM = 3  # spawn key of the wind's gusts (the current uses 1, the waves 2)
@@ -229,6 +230,52 @@ def wind_force_along(block, rows, eta, nu) -> np.ndarray:
     )
 
 
+def _non_negative(name: str, default, doc: str, unit: str = "") -> Option:
+    return Option(name, default, unit=unit, doc=doc, ge=0, bounded=False)
+
+
+def _positive(name: str, default: float, doc: str, unit: str = "") -> Option:
+    return Option(name, default, unit=unit, doc=doc, gt=0, bounded=False)
+
+
+OPTIONS = Options(
+    _non_negative("speed", 0.0, "mean wind speed V_w [m/s]", "m/s"),
+    Option(
+        "direction_deg",
+        0.0,
+        unit="deg",
+        doc="direction the wind blows toward, from x toward y [deg]",
+        bounded=False,  # an angle: any value is a direction
+    ),
+    _non_negative("gust_std", 0.0, "standard deviation of the gusts [m/s]", "m/s"),
+    _positive("gust_time_constant", 5.0, "time constant of the gusts [s]", "s"),
+    _non_negative("frontal_area", 1.0, "frontal projected area A_Fw [m^2]", "m^2"),
+    _non_negative("lateral_area", 1.0, "lateral projected area A_Lw [m^2]", "m^2"),
+    _non_negative("length", 1.0, "length overall L_oa [m]", "m"),
+    _non_negative(
+        "coefficients", [0.7, 0.8, 0.1], "c_x, c_y, c_n of Fossen's simple wind coefficients"
+    ),
+    _positive("air_density", AIR_DENSITY, "air density rho_a [kg/m^3]", "kg/m^3"),
+)
+"""The keys of the ``[wind]`` config section (besides ``enabled``)."""
+
+
+def from_section(section) -> Wind:
+    """The :class:`Wind` of a resolved ``[wind]`` section."""
+    return Wind(
+        speed=section.speed,
+        # deg / 180 first, as the config's other angles: -22.5 deg is -pi/8 bit for bit
+        direction=float(section.direction_deg) / 180.0 * math.pi,
+        gust_std=section.gust_std,
+        gust_time_constant=section.gust_time_constant,
+        frontal_area=section.frontal_area,
+        lateral_area=section.lateral_area,
+        length=section.length,
+        coefficients=tuple(section.coefficients),
+        air_density=section.air_density,
+    )
+
+
 EFFECT = Effect(
     name="wind",
     kind=Wind,
@@ -241,5 +288,8 @@ EFFECT = Effect(
     force=wind_force,
     force_along=wind_force_along,
     active=lambda wd: not wd.calm,
+    options=OPTIONS,
+    from_section=from_section,
+    section_doc="``[wind]``: a mean wind plus gusts on the above-water hull (Fossen 2021, §10.1).",
 )
 """The wind as a force effect of the plant kernel."""
