@@ -1,6 +1,7 @@
 """A new environment effect is one new file plus its registration: a throwaway constant
 force, added to a copy of the package with no other edit, gets its config section, is
-built and run by the loader, and round-trips through the resolved TOML."""
+built and run by the loader, and round-trips through the resolved TOML; and the wind,
+unregistered in a copy, leaves no trace in the package or its config."""
 
 from __future__ import annotations
 
@@ -134,3 +135,36 @@ def test_a_new_effect_is_one_file_and_its_registration(tmp_path):
     assert all(row == [5.0, -2.0, 0.5] for row in got["tau_env"])
     # its section's errors read as every section's
     assert got["error"].startswith("constant_force.force: ")
+
+
+UNREGISTERED = """
+import json
+import auvtrack, auvtrack.environment
+from auvtrack.config import parse_config, resolved_toml
+try:
+    parse_config({"wind": {"speed": 1.0}})
+    error = None
+except auvtrack.ConfigError as exc:
+    error = str(exc)
+written = "[wind]" in resolved_toml(parse_config({}))
+print(json.dumps((hasattr(auvtrack.environment, "Wind"), written, error)))
+"""
+
+
+def test_the_wind_is_only_its_registration(tmp_path):
+    tree = tmp_path / "src" / "auvtrack"
+    shutil.copytree(PACKAGE, tree, ignore=shutil.ignore_patterns("__pycache__"))
+    registry = tree / "environment" / "registry.py"
+    text = registry.read_text(encoding="utf-8")
+    new = text.replace("from . import disturbance, waves, wind", "from . import disturbance, waves")
+    new = new.replace(", wind.EFFECT)", ")")
+    assert "wind" not in new.split('"""', 2)[2], "the registry's form changed: update this test"
+    registry.write_text(new, encoding="utf-8")
+    env = {**os.environ, "PYTHONPATH": str(tmp_path / "src"), "XDG_CACHE_HOME": str(tmp_path)}
+    run = subprocess.run(
+        [sys.executable, "-c", UNREGISTERED], env=env, capture_output=True, text=True, timeout=300
+    )
+    assert run.returncode == 0, run.stderr
+    exported, written, error = json.loads(run.stdout.splitlines()[-1])
+    assert not exported and not written
+    assert error is not None and "wind" in error and "unknown" in error
