@@ -1,4 +1,5 @@
-"""What a controller accepts: an ordered collection of :class:`~.option.Option`.
+"""What a controller (or a config section) accepts: an ordered collection of
+:class:`~.option.Option`.
 
 :class:`Options` checks a controller's keywords (:meth:`Options.resolve`), gives its
 constructor's signature, its defaults and a tuner's search box, and hands the collection

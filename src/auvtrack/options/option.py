@@ -1,4 +1,5 @@
-"""One controller option: its declaration, its validity check and the number the kernel sees.
+"""One declared option (a controller's, or a key of a config section): its declaration, its
+validity check and the number the kernel sees.
 
 An :class:`Option` holds name, default, kind (number, integer, flag, choice, 3-vector,
 text), unit, the paper's symbol and equation, a one-line description, validity bounds,
