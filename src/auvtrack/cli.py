@@ -348,6 +348,13 @@ def run(
         stderr.print(f"[bold red]diverged[/]: {res.message}", soft_wrap=True)
         raise typer.Exit(1)
     stdout.print(f"status: [green]{res.status}[/] (t = {res.t_stop:g} s)")
+    # "ok" only says the run finished; the verdict says whether it tracked (exit 0 either
+    # way: a finished run is not an error, and scripts read `verdict` in metrics.json)
+    said = res.verdict(t0)
+    if said == "tracked":
+        stdout.print("verdict: [green]tracked[/]")
+    else:
+        stdout.print(f"verdict: [bold yellow]did not track[/]: {escape(said)}", soft_wrap=True)
     raise typer.Exit(0)
 
 
@@ -607,7 +614,10 @@ def sweep(
     write_csv(folder / "summary.csv", summary)
     stdout.print(_sweep_table(summary, metric, len(seed_list)))
     stdout.print(
-        f"{len(result.rows)} cases, {result.n_diverged} not ok; rows in {folder / 'cases.csv'}"
+        f"{len(result.rows)} cases, {result.n_diverged} not ok, {result.n_untracked} finished "
+        f"but did not track (column verdict); rows in {folder / 'cases.csv'}",
+        markup=False,
+        soft_wrap=True,
     )
     if result.n_diverged:
         raise typer.Exit(1)

@@ -7,9 +7,18 @@ to the end of the run. Channels are x [m], y [m], psi [rad].
 write (``metrics.json``, ``metrics.csv``, ``cases.csv``); :data:`UNITS` and
 :data:`DESCRIPTIONS` give the unit and meaning of each of its keys, for the
 writers' headers and sidecars.
+
+:func:`verdict` says whether a run did the job: ``status`` only says it finished
+("ok") or diverged, so a run that finished with the sway channel saturated all
+the time and metres of error is "ok"; its verdict names the rule it broke. The
+rules (:class:`FailureRule`) are the ones a campaign counts failures by, defined
+here once so that every run's metrics carry them.
 """
 
 from __future__ import annotations
+
+import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -92,6 +101,120 @@ def saturation_fraction(res, t0: float = 0.0, *, tol: float = 1e-9) -> np.ndarra
     return np.mean(np.abs(res.tau_cmd[m] - tau_sat[m]) > tol, axis=0)
 
 
+MAX_PEAK_ERROR = 2.0
+"""[m] Default :attr:`FailureRule.max_peak_error`: half the paper reference's 4 m amplitude."""
+MAX_FINAL_ERROR = 1.0
+"""Default :attr:`FailureRule.max_final_error` (z(T), m and rad mixed as in Fig. 5)."""
+MAX_SATURATED = 0.5
+"""Default :attr:`FailureRule.max_saturated`: half the run."""
+TRACKED = "tracked"
+"""The verdict of a run that finished within every rule."""
+_FORCE_NAMES = {"x": "surge", "y": "sway", "psi": "yaw"}
+
+
+@dataclass(frozen=True)
+class FailureRule:
+    """When a finished run counts as a failure to track (its :func:`verdict`).
+
+    Parameters
+    ----------
+    max_peak_error : float
+        [m] Largest |x| or |y| tracking error after ``t0`` (metrics ``peak_x``,
+        ``peak_y``). Default :data:`MAX_PEAK_ERROR`, 2 m: half the reference's 4 m
+        amplitude.
+    max_final_error : float
+        Final comprehensive error z(T) = ||eta_e(T)|| (Fig. 5, metric ``z_final``;
+        m and rad mixed as in the paper). Default :data:`MAX_FINAL_ERROR`, 1.
+    max_saturated : float
+        Fraction of the run in which any one channel's command exceeds its limit
+        (metrics ``saturated_*``). Default :data:`MAX_SATURATED`, 0.5.
+    """
+
+    max_peak_error: float = MAX_PEAK_ERROR
+    max_final_error: float = MAX_FINAL_ERROR
+    max_saturated: float = MAX_SATURATED
+
+    def describe(self) -> str:
+        return (
+            f"diverged, or peak x/y error after t0 > {self.max_peak_error:g} m, or final "
+            f"error z(T) > {self.max_final_error:g}, or a channel saturated for more than "
+            f"{100 * self.max_saturated:g} % of the run"
+        )
+
+    def broken(self, row: dict) -> list[tuple[str, str]]:
+        """Every rule a finished run's metrics ``row`` breaks, as ``(name, why)``.
+
+        The order is the verdict's: saturation first (the cause of the error that
+        usually comes with it), then the peak error, then the final error. Names are
+        "saturated", "peak error" and "final error"; a metric that is NaN (a run that
+        ends before ``t0``) breaks its rule. A row whose ``status`` is not "ok" breaks
+        no rule here: its status is its verdict.
+        """
+        out = []
+        sats = {c: _f(row.get(f"saturated_{c}")) for c in ("x", "y", "psi")}
+        worst = max(sats, key=lambda c: -math.inf if math.isnan(sats[c]) else sats[c])
+        sat = sats[worst]
+        if any(math.isnan(v) for v in sats.values()):
+            out.append(("saturated", "saturated: not measured (fewer than two samples)"))
+        elif sat > self.max_saturated:
+            out.append(
+                (
+                    "saturated",
+                    f"saturated: {_FORCE_NAMES[worst]} {100 * sat:.3g} % > "
+                    f"{100 * self.max_saturated:g} %",
+                )
+            )
+        px, py = _f(row.get("peak_x")), _f(row.get("peak_y"))
+        if math.isnan(px) or math.isnan(py):
+            out.append(("peak error", "error: no peak error after t0 (the run ends before it)"))
+        else:
+            ch, peak_ = ("y", py) if py > px else ("x", px)
+            if not math.isfinite(peak_) or peak_ > self.max_peak_error:
+                out.append(
+                    (
+                        "peak error",
+                        f"error: peak {ch} error {peak_:.3g} m > {self.max_peak_error:g} m",
+                    )
+                )
+        z = _f(row.get("z_final"))
+        if not math.isfinite(z) or z > self.max_final_error:
+            out.append(
+                ("final error", f"error: final error z(T) {z:.3g} > {self.max_final_error:g}")
+            )
+        return out
+
+    def verdict(self, row: dict) -> str:
+        """See :func:`verdict`."""
+        status = row.get("status")
+        if status != "ok":
+            return str(status or "error")
+        broken = self.broken(row)
+        return broken[0][1] if broken else TRACKED
+
+
+def _f(v) -> float:
+    return math.nan if v is None else float(v)
+
+
+def verdict(
+    row: dict,
+    *,
+    max_peak_error: float = MAX_PEAK_ERROR,
+    max_final_error: float = MAX_FINAL_ERROR,
+    max_saturated: float = MAX_SATURATED,
+) -> str:
+    """Did the run of the metrics ``row`` (a :func:`summary`, a sweep row) track?
+
+    Returns :data:`TRACKED` ("tracked") for a finished run within every rule of
+    :class:`FailureRule` (the thresholds, keyword arguments here); otherwise the
+    status of a run that did not finish ("diverged", "error"), or the first rule
+    broken, by name with its numbers: ``"saturated: sway 100 % > 50 %"``,
+    ``"error: peak y error 8.2 m > 2 m"``, ``"error: final error z(T) 1.3 > 1"``.
+    """
+    rule = FailureRule(max_peak_error, max_final_error, max_saturated)
+    return rule.verdict(row)
+
+
 _AXES = (("x", "m"), ("y", "m"), ("psi", "rad"))
 _FORCES = {"x": "surge force X", "y": "sway force Y", "psi": "yaw moment N"}
 
@@ -130,6 +253,11 @@ def _describe() -> tuple[dict, dict]:
     text["z_final"] = (
         "comprehensive error z = ||eta_e|| (Fig. 5) at the last sample, metres and radians combined"
     )
+    units["verdict"] = ""
+    text["verdict"] = (
+        '"tracked", or why not: "diverged" or the first failure rule broken, e.g. '
+        '"saturated: sway 100 % > 50 %" (saturated_*, peak_x/peak_y, z_final)'
+    )
     return units, text
 
 
@@ -138,7 +266,14 @@ UNITS, DESCRIPTIONS = _describe()
 one-line description of every key of :func:`summary`, in its order."""
 
 
-def summary(res, t0: float = 10.0) -> dict:
+def summary(
+    res,
+    t0: float = 10.0,
+    *,
+    max_peak_error: float = MAX_PEAK_ERROR,
+    max_final_error: float = MAX_FINAL_ERROR,
+    max_saturated: float = MAX_SATURATED,
+) -> dict:
     """Every metric of this module as a flat dict of floats (keys like ``iae_x``).
 
     Every key is always there (same columns for every run); metrics from ``t0``
@@ -146,8 +281,11 @@ def summary(res, t0: float = 10.0) -> dict:
     (a run that diverged just after ``t0``), and all metrics are NaN for a run
     with fewer than two samples. :data:`UNITS` and :data:`DESCRIPTIONS` explain
     every key (``energy`` is :func:`control_energy` from 0, ``z_final`` the last
-    sample of :func:`comprehensive_error`).
+    sample of :func:`comprehensive_error`). The last key, ``verdict``, is
+    :func:`verdict` of the others with the thresholds given (keyword arguments,
+    defaults those of :class:`FailureRule`).
     """
+    rule = FailureRule(max_peak_error, max_final_error, max_saturated)
     out = {"status": res.status, "t_stop": float(res.t_stop), "t0": float(t0)}
     windowed = (("iae", iae), ("ise", ise), ("itae", itae), ("rms", rms), ("peak", peak))
     for name, _ in windowed + (("iae0", None),):
@@ -158,6 +296,7 @@ def summary(res, t0: float = 10.0) -> dict:
         out[f"saturated_{label}"] = float("nan")
     out["z_final"] = float("nan")
     if len(res.t) < 2:
+        out["verdict"] = rule.verdict(out)
         return out
     if res.t[-1] > t0 and np.count_nonzero(res.t >= t0 - 1e-12) >= 2:
         for name, fn in windowed:
@@ -169,4 +308,5 @@ def summary(res, t0: float = 10.0) -> dict:
     for label, v in zip(("x", "y", "psi"), saturation_fraction(res, 0.0), strict=True):
         out[f"saturated_{label}"] = float(v)
     out["z_final"] = float(comprehensive_error(res)[-1])
+    out["verdict"] = rule.verdict(out)
     return out

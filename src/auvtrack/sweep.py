@@ -33,6 +33,7 @@ from pathlib import Path
 from ._validation import ConfigError
 from .config import parse_config
 from .io import CaseLog, is_final
+from .metrics import TRACKED, verdict
 from .runs import (
     METRIC_COLUMNS,
     CaseFolder,
@@ -227,6 +228,7 @@ def _row(case: Case, outcome: dict) -> dict:
     for col in METRIC_COLUMNS:
         row[col] = outcome.get(col, math.nan)
     row["message"] = outcome.get("message", "")
+    row["verdict"] = verdict(row)
     return row
 
 
@@ -242,6 +244,11 @@ class SweepResult:
     def n_diverged(self) -> int:
         return sum(r["status"] != "ok" for r in self.rows)
 
+    @property
+    def n_untracked(self) -> int:
+        """Cases that finished ("ok") but did not track (their ``verdict``)."""
+        return sum(r["status"] == "ok" and r.get("verdict") != TRACKED for r in self.rows)
+
     def to_dataframe(self):
         """The rows as a pandas DataFrame (pandas must be installed)."""
         import pandas as pd  # deferred: optional and slow to import
@@ -249,14 +256,15 @@ class SweepResult:
         return pd.DataFrame(self.rows)
 
     def aggregate(self, metric: str = "iae_x") -> list[dict]:
-        """Per grid point: cases, cases ok, and mean, std, min and max of ``metric`` over the
-        ok cases where it is finite (``<metric>_n`` of them)."""
+        """Per grid point: cases, cases ok, cases tracked (``verdict``), and mean, std, min
+        and max of ``metric`` over the ok cases where it is finite (``<metric>_n`` of them)."""
         groups: dict = {}
         for r in self.rows:
             key = tuple(
                 (k, r[k])
                 for k in r
-                if k not in ("case", "seed", "status", "t_stop", "message") + METRIC_COLUMNS
+                if k
+                not in ("case", "seed", "status", "t_stop", "message", "verdict") + METRIC_COLUMNS
             )
             groups.setdefault(key, []).append(r)
         out = []
@@ -276,6 +284,8 @@ class SweepResult:
                     f"{metric}_std": std,
                     f"{metric}_min": min(vals, default=math.nan),
                     f"{metric}_max": max(vals, default=math.nan),
+                    # last: the columns before it are those of every older summary.csv
+                    "tracked": sum(r.get("verdict") == TRACKED for r in rows),
                 }
             )
         return out
@@ -283,7 +293,17 @@ class SweepResult:
 
 def columns(grid_keys: Iterable[str]) -> list[str]:
     """The columns of cases.csv for a grid over ``grid_keys``."""
-    return ["case", *grid_keys, "seed", "status", "t_stop", *METRIC_COLUMNS, "message"]
+    return [
+        "case",
+        *grid_keys,
+        "seed",
+        "status",
+        "t_stop",
+        *METRIC_COLUMNS,
+        "message",
+        # last, so that the columns before it are those of every older sweep
+        "verdict",
+    ]
 
 
 class SweepInterrupted(RunInterrupted):
@@ -386,6 +406,7 @@ def run_sweep(
             folder = case_folder(out, (grid or {}).keys())
             definition = {"base": base or {}, "grid": grid or {}, "seeds": list(seeds)}
             with folder.opened(definition, resume=resume, note=_note) as opened:
+                _add_verdicts(opened)
                 rows = _run(cases, engine, opened.log, opened.done, progress, out)
     ordered = [rows[c.case_id] for c in cases]
     for r in ordered:  # rows read back from JSON carry None for NaN
@@ -393,6 +414,16 @@ def run_sweep(
             if v is None and k in METRIC_COLUMNS + ("t_stop",):
                 r[k] = math.nan
     return SweepResult(rows=ordered, out=out, notes=notes)
+
+
+def _add_verdicts(opened) -> None:
+    """Give the rows of a sweep written before rows had a ``verdict`` theirs, in the log
+    too (a resumed old folder: its cases.csv then has the column filled for every row)."""
+    old = [r for r in opened.done.values() if "verdict" not in r]
+    for r in old:
+        r["verdict"] = verdict(r)  # None (a NaN read back from JSON) reads as NaN
+    if old:
+        opened.log.rewrite(opened.done.values())
 
 
 def _run(cases, engine, log, done, progress, out) -> dict[int, dict]:

@@ -23,7 +23,8 @@ tuned and paper gains). A ``[controller]`` table in the base config applies to
 the entry of its kind, so a ``best.toml`` from ``auvtrack tune`` runs as a
 campaign of one controller. A failure is counted per controller and never
 averaged away: a run that diverges, or ends "ok" but beyond one of the three
-thresholds, is a failure (see :func:`failure_of`).
+thresholds, is a failure (see :func:`failure_of`). The rules are those of every run's
+``verdict`` (:class:`auvtrack.metrics.FailureRule`, re-exported here).
 """
 
 from __future__ import annotations
@@ -37,6 +38,7 @@ from dataclasses import dataclass, field
 from .._validation import ConfigError
 from ..config import parse_config
 from ..controllers import CONTROLLERS, PYTHON_CONTROLLERS
+from ..metrics import FailureRule
 from .uncertainty import Distribution, parse_uncertainty
 
 __all__ = [
@@ -67,54 +69,18 @@ CAMPAIGN_KEYS = (
 DEFAULT_CONTROLLERS = ("proposed", "l-orl", "b-orl", "pid", "backstepping")
 
 
-@dataclass(frozen=True)
-class FailureRule:
-    """When a finished run counts as a failure to track.
-
-    Parameters
-    ----------
-    max_peak_error : float
-        [m] Largest |x| or |y| tracking error after ``metrics.t0`` (metrics
-        ``peak_x``, ``peak_y``). Default 2 m: half the reference's 4 m amplitude.
-    max_final_error : float
-        Final comprehensive error z(T) = ||eta_e(T)|| (Fig. 5, metric ``z_final``;
-        m and rad mixed as in the paper). Default 1.
-    max_saturated : float
-        Fraction of the run in which any one channel's command exceeds its limit
-        (metrics ``saturated_*``). Default 0.5.
-    """
-
-    max_peak_error: float = 2.0
-    max_final_error: float = 1.0
-    max_saturated: float = 0.5
-
-    def describe(self) -> str:
-        return (
-            f"diverged, or peak x/y error after t0 > {self.max_peak_error:g} m, or final "
-            f"error z(T) > {self.max_final_error:g}, or a channel saturated for more than "
-            f"{100 * self.max_saturated:g} % of the run"
-        )
+_REASON_ORDER = ("peak error", "final error", "saturated")
+"""The order of the reasons in a campaign log's ``failure`` column (as it always was)."""
 
 
 def failure_of(row: dict, rule: FailureRule) -> str:
-    """The reason a run failed ("" when it did not): status, then peak, final, saturation."""
+    """The reason a run failed ("" when it did not): its status when it did not finish,
+    else every rule of :class:`~auvtrack.metrics.FailureRule` it breaks, comma separated
+    ("peak error, final error, saturated"): the rules of every run's ``verdict``."""
     if row.get("status") != "ok":
         return str(row.get("status") or "error")
-    reasons = []
-    peak = max(_f(row.get("peak_x")), _f(row.get("peak_y")))
-    if not math.isfinite(peak) or peak > rule.max_peak_error:
-        reasons.append("peak error")
-    z = _f(row.get("z_final"))
-    if not math.isfinite(z) or z > rule.max_final_error:
-        reasons.append("final error")
-    sat = max(_f(row.get(f"saturated_{c}")) for c in ("x", "y", "psi"))
-    if not math.isfinite(sat) or sat > rule.max_saturated:
-        reasons.append("saturated")
-    return ", ".join(reasons)
-
-
-def _f(v) -> float:
-    return math.nan if v is None else float(v)
+    names = {name for name, _ in rule.broken(row)}
+    return ", ".join(n for n in _REASON_ORDER if n in names)
 
 
 @dataclass(frozen=True)

@@ -255,7 +255,58 @@ def findings(tables: dict, records: dict) -> list[str]:
                 + ", ".join(f"{fmt(v, 3)}×" for v in ratios)
                 + " the proposed controller's."
             )
+    if "backstepping" in ex and "smc" in ex and same_law(records):
+        out.append(SAME_LAW_NOTE)
     return out
+
+
+SAME_LAW_NOTE = (
+    "Backstepping and SMC print the same IAE by construction, not by chance: their gains "
+    "follow the equal-bandwidth rule (γ1 + γ2 = Λ + K + η/φ and 1 + γ1 γ2 = Λ (K + η/φ) on "
+    "every channel), so the SMC law inside its boundary layer, |s| ≤ φ, is term for term "
+    "the nominal backstepping law (e'' = −(1 + γ1 γ2) e − (γ1 + γ2) e' + Δf for both). "
+    "They differ only while |s| > φ, where the switching term is capped at η: on this run "
+    "in the first seconds, before t0, so their metrics from t0 agree to about four digits "
+    "and those from 0 s (iae0_*) show the difference. A thinner layer (smc "
+    "boundary_layer) or other gains make SMC a different controller."
+)
+"""What the report says where the backstepping and SMC rows are, when :func:`same_law`."""
+
+
+def same_law(records: dict, *, rtol: float = 1e-9) -> bool:
+    """Whether the backstepping and SMC runs of ``records`` have equal-bandwidth gains, so
+    that SMC inside its boundary layer is the backstepping law (see :data:`SAME_LAW_NOTE`).
+
+    Backstepping's delta_m = eta_d'' - gamma1 e' - f_nom - e - gamma2 (e' + gamma1 e) and
+    SMC's delta_m = eta_d'' - Lambda e' - f_nom - K_eff (Lambda e + e') with K_eff =
+    K + eta / phi while |s| <= phi: the same law when their coefficients of e and e' agree,
+    1 + gamma1 gamma2 = Lambda K_eff and gamma1 + gamma2 = Lambda + K_eff.
+    """
+
+    def gains(name: str) -> dict:
+        rec = records.get(name) or {}
+        return (rec.get("settings") or {}).get("controller") or {}
+
+    bs, smc = gains("backstepping"), gains("smc")
+    try:
+        g1, g2 = float(bs["virtual_gain"]), float(bs["feedback_gain"])
+        chans = zip(
+            smc["surface_gain"],
+            smc["feedback_gain"],
+            smc["switching_gain"],
+            smc["boundary_layer"],
+            strict=True,
+        )
+        for lam, k, eta, phi in chans:
+            k_eff = k + eta / phi
+            if not (
+                math.isclose(1 + g1 * g2, lam * k_eff, rel_tol=rtol)
+                and math.isclose(g1 + g2, lam + k_eff, rel_tol=rtol)
+            ):
+                return False
+    except (KeyError, TypeError, ValueError, ZeroDivisionError):
+        return False  # a run without these settings (not run, or other controllers)
+    return True
 
 
 def in_short(tables: dict) -> str:

@@ -20,7 +20,7 @@ from ..io import write_text
 from ..io.blocks import render_html, render_markdown
 from ..scenarios import paper_noise
 from ..vehicles import dynamics, paper_auv
-from .findings import in_short
+from .findings import SAME_LAW_NOTE, in_short, same_law
 from .reading import blocks as reading_blocks
 from .reading import sensitivity_blocks as reading_sensitivity_blocks
 from .runs import IAE_T0, RUNS
@@ -369,7 +369,9 @@ def build_blocks(
         "error integral), rms, peak |error| over [t0, end]; energy = ∫‖τ‖² dt of "
         "the applied input from 0 s; saturated_* = fraction of samples where the "
         "command exceeds the limit; wall = wall-clock time of the run (includes "
-        "compilation for the first run of each controller in a cold process).",
+        "compilation for the first run of each controller in a cold process); verdict = "
+        "tracked, or the first failure rule the run broke (a status of ok only says it "
+        "finished)." + (" " + SAME_LAW_NOTE if same_law(records) else ""),
         tables,
         "table_extra",
     )

@@ -105,6 +105,8 @@ def _extra(records: dict, runs=RUNS) -> list[dict]:
         m = rec.get("metrics") or {}
         for k in EXTRA_KEYS:
             row[k] = _num(m.get(k)) if rec["status"] == "ok" else float("nan")
+        # last, so that the columns before it stay those of every earlier table
+        row["verdict"] = m.get("verdict") or rec["status"]
         rows.append(row)
     return rows
 
@@ -130,7 +132,7 @@ ABLATION_COLUMNS = [("method", "Method"), ("status", "status")] + [
 EXTRA_COLUMNS = (
     [("method", "Method"), ("status", "status")]
     + [(k, k) for k in EXTRA_KEYS]
-    + [("wall_time_s", "wall [s]")]
+    + [("wall_time_s", "wall [s]"), ("verdict", "verdict")]
 )
 
 

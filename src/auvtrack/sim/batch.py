@@ -32,7 +32,7 @@ from numba import prange
 
 from .._validation import ConfigError
 from ..controllers.base import check_diag_buffer, diag_buffer
-from ..metrics import summary
+from ..metrics import summary, verdict
 from ..scenarios import Scenario
 from . import inputs
 from .accumulate import METRICS, N_ACC, N_METRICS, accumulate, finish_into, new_accumulator
@@ -254,7 +254,8 @@ class BatchResult:
         return len(self.status)
 
     def row(self, i: int) -> dict:
-        """Case ``i`` as a flat dict: status, t_stop, message and every metric (floats)."""
+        """Case ``i`` as a flat dict: status, t_stop, message, every metric (floats) and
+        its ``verdict`` ("tracked", or why not: :func:`auvtrack.metrics.verdict`)."""
         return _row(self.status[i], self.t_stop[i], self.message[i], self.metrics[i])
 
     def rows(self) -> list[dict]:
@@ -263,13 +264,17 @@ class BatchResult:
 
 
 def _row(status: str, t_stop: float, message: str, metrics: np.ndarray) -> dict:
-    """One case as a flat dict: status, t_stop, message and every metric (floats)."""
-    return {
+    """One case as a flat dict: status, t_stop, message, every metric (floats) and, last,
+    the ``verdict`` of :func:`auvtrack.metrics.verdict` (default thresholds), the same as
+    ``metrics.summary``'s."""
+    row = {
         "status": status,
         "t_stop": float(t_stop),
         "message": message,
         **dict(zip(METRICS, metrics.tolist(), strict=True)),
     }
+    row["verdict"] = verdict(row)
+    return row
 
 
 @dataclass

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from ..io import save_mat, save_npz
+from ..metrics import summary
 from ..signals import CORE, DIAGNOSTICS, ENVIRONMENT, RECORDED, Signal
 
 SERIES = RECORDED
@@ -190,6 +191,13 @@ class Result:
     def descriptions(self) -> dict:
         """One-line description of each column of :meth:`columns` (its signal's)."""
         return {col: sig.description for sig in self.signals() for col in sig.columns}
+
+    def verdict(self, t0: float = 10.0, **thresholds) -> str:
+        """Did this run track? "tracked", "diverged" or the first failure rule broken
+        (:func:`auvtrack.metrics.verdict` of :func:`~auvtrack.metrics.summary` from ``t0``;
+        ``thresholds`` are its keyword arguments ``max_peak_error``, ``max_final_error``,
+        ``max_saturated``). :attr:`status` only says whether the run finished."""
+        return summary(self, t0, **thresholds)["verdict"]
 
     def meta(self) -> dict:
         """Status, seed, controller, settings and the diagnostics' signals (JSON friendly)."""
