@@ -782,6 +782,17 @@ def campaign(
     )
 
 
+def _tune_interrupted(exc: KeyboardInterrupt, bar) -> typer.Exit:
+    """The exit of an interrupted tune: the bar closed, one line saying what is recorded
+    (a study's or campaign's interrupt says it), 143 for SIGTERM, 130 for SIGINT."""
+    bar.close()
+    name = getattr(exc, "signal_name", "SIGINT")
+    said = str(exc)
+    said = said if said.startswith("interrupted by") else f"interrupted by {name}"
+    stderr.print(f"auvtrack: {said}; rerun with --resume to go on", markup=False, soft_wrap=True)
+    return typer.Exit(143 if name == "SIGTERM" else 130)
+
+
 @app.command()
 def tune(
     config: Path = typer.Argument(
@@ -848,14 +859,7 @@ def tune(
             try:
                 res = tune_all(data, trials, folder, **run, eval_samples=eval_samples, progress=bar)
             except KeyboardInterrupt as exc:
-                bar.close()
-                name = getattr(exc, "signal_name", "SIGINT")
-                said = str(exc)  # a study's or campaign's interrupt says what is recorded
-                said = said if said.startswith("interrupted by") else f"interrupted by {name}"
-                stderr.print(
-                    f"auvtrack: {said}; rerun with --resume to go on", markup=False, soft_wrap=True
-                )
-                raise typer.Exit(143 if name == "SIGTERM" else 130) from None
+                raise _tune_interrupted(exc, bar) from None
         _print_rich_table(
             "Each controller tuned equally, held-out evaluation (mean [95 % CI])",
             *_compact(res["report"]["summary_table"], keep=(0, 1, 2, 6, 7)),
@@ -872,14 +876,7 @@ def tune(
         try:
             res = _tune(data, controller, trials, folder, **run, progress=bar)
         except KeyboardInterrupt as exc:
-            bar.close()
-            name = getattr(exc, "signal_name", "SIGINT")
-            said = str(exc)  # a study's or campaign's interrupt says what is recorded
-            said = said if said.startswith("interrupted by") else f"interrupted by {name}"
-            stderr.print(
-                f"auvtrack: {said}; rerun with --resume to go on", markup=False, soft_wrap=True
-            )
-            raise typer.Exit(143 if name == "SIGTERM" else 130) from None
+            raise _tune_interrupted(exc, bar) from None
     study = res["study"]
     _print_rich_table(
         f"Best of {len(study.trials)} trials: cost {res['best_value']:.5g}",
