@@ -64,7 +64,12 @@ __all__ = ["app", "main"]
 
 def _cli_error_types() -> tuple:
     """Typer's usage-error base: its vendored click (typer >= 0.2x) and/or click itself."""
-    types: list[type[Exception]] = []
+    # typer re-exports click's BadParameter in every supported release, whether it vendors
+    # click (typer._click, with no public TyperException before 0.29) or uses click itself:
+    # its ClickException base is the class every usage error derives from
+    types: list[type[Exception]] = [
+        next(c for c in typer.BadParameter.__mro__ if c.__name__ == "ClickException")
+    ]
     if hasattr(typer, "TyperException"):
         types.append(typer.TyperException)
     try:
