@@ -30,6 +30,7 @@ import copy
 import dataclasses
 import json
 import os
+import warnings
 from pathlib import Path
 
 from ..._validation import ConfigError
@@ -249,9 +250,13 @@ def _run_study(
     # Another process adding trials right now: draw from a stream of this process's own
     # (its pid), or both would propose the same points. A lone resume stays repeatable.
     salt = 0 if alone else os.getpid()
-    sampler = optuna.samplers.TPESampler(
-        seed=(settings.seed + n_before + salt) % 2**32, multivariate=True, constant_liar=True
-    )
+    with warnings.catch_warnings():
+        # multivariate and constant_liar are the sampler this tool chose, not the user: optuna
+        # < 4 calls them experimental on every start, lines that would bury the CLI's own
+        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+        sampler = optuna.samplers.TPESampler(
+            seed=(settings.seed + n_before + salt) % 2**32, multivariate=True, constant_liar=True
+        )
     study = optuna.create_study(
         study_name=name, storage=storage, sampler=sampler, direction="minimize", load_if_exists=True
     )
