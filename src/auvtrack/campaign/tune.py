@@ -28,7 +28,7 @@ whatever its cost, and the best is the best feasible trial. They are ``[tune]`` 
     profile = "realistic"       # written into each trial's [loop] profile
     max_command_ratio = 20.0    # peak |tau_cmd| / tau_max
     max_saturated_time = 0.2    # fraction of the run any channel is saturated
-    max_command_variation = 5.0 # [1/s] total variation of tau_cmd / tau_max per second
+    max_command_variation = 5.0 # [1/s] total variation of tau_cmd / tau_max per second after t0
     trials_per_dimension = 10   # budget: trials = 10 x searched options (default: --trials)
     patience = 30               # stop after 30 trials without a better feasible one
     seeds = 1                   # studies with sampler seeds seed .. seed + seeds - 1

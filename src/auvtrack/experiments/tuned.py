@@ -130,17 +130,17 @@ def tuned_blocks(rows: list[dict], trials_note: str = "") -> list[tuple]:
         ("h2", "Table 1 with each controller tuned equally"),
         (
             "p",
-            "Every registered controller tuned by Optuna TPE with the same number of "
-            "trials and the same cost (IAE x + y + ψ from t0 plus 1e-6 × control "
-            "energy) on the calm paper scenario, within the same constraints (peak "
-            f"command at most {_LIMITS.max_command_ratio:g} τ_max, a channel saturated at "
-            f"most {_LIMITS.max_saturated_time:.0%} of the run, chattering at most "
-            f"{_LIMITS.max_command_variation:g} τ_max per second, no failed run, the proposed "
-            "controller's stability conditions), then run with its best feasible gains; the "
-            "paper-gains row (trial 0 of each study: the controller's defaults) and the "
-            "paper's printed Table 1 are kept beside it. Tuned and evaluated on the "
-            "same run: how well each controller can do on Table 1, not a held-out "
-            "result (auvtrack tune --all with [uncertainty] gives that)." + trials_note,
+            "Every registered controller tuned by Optuna TPE with the same number of trials and "
+            "the same cost (IAE x + y + ψ from t0 plus 1e-6 × control energy) on the calm paper "
+            "scenario, within the same constraints (peak command at most "
+            f"{_LIMITS.max_command_ratio:g} τ_max, a channel saturated at most "
+            f"{_LIMITS.max_saturated_time:.0%} of the run, chattering at most "
+            f"{_LIMITS.max_command_variation:g} τ_max per second after t0, no failed run, the "
+            "proposed controller's stability conditions), then run with its best feasible gains; "
+            "the paper-gains row (trial 0 of each study: the controller's defaults) and the "
+            "paper's printed Table 1 are kept beside it. Tuned and evaluated on the same run: how"
+            " well each controller can do on Table 1, not a held-out result (auvtrack tune --all "
+            "with [uncertainty] gives that)." + trials_note,
         ),
         table_block(rows, TUNED_COLUMNS),
     ]
