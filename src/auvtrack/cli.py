@@ -348,8 +348,8 @@ def run(
 
     t0 = cfg.metrics.t0
     # auvtrack.plots (matplotlib, a dependency) came with the run folder writer above
-    written = write_run(res, folder, config=cfg, figures=figures, save=formats)
-    summ = run_summary(res, t0=t0, metrics_section=cfg.metrics)
+    summ = run_summary(res, t0=t0, name=cfg.simulation.name, metrics_section=cfg.metrics)
+    written = write_run(res, folder, config=cfg, figures=figures, save=formats, summary=summ)
 
     table = _table(title="IAE, eq. (48)", title_justify="left")
     table.add_column("channel")

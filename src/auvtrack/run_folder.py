@@ -185,6 +185,7 @@ def write_run(
     figures: bool = True,
     name: str | None = None,
     save=DEFAULT_SAVE,
+    summary: dict | None = None,
 ) -> list[Path]:
     """Write one run into the folder ``out`` and return the paths written.
 
@@ -220,6 +221,10 @@ def write_run(
         Formats of the time series: any of ``"npz"``, ``"mat"``, ``"parquet"``
         (needs pyarrow) and ``"csv"``, as a sequence or ``"npz,mat"``; default
         ``("npz",)``. Checked before anything is written.
+    summary : dict, optional
+        The run's :func:`run_summary` when the caller has computed it already (with the
+        same ``t0``, name and ``[metrics]``), so that it is not computed twice; default:
+        computed here.
     """
     formats = parse_save(save)
     cfg = None
@@ -234,10 +239,9 @@ def write_run(
     out.mkdir(parents=True, exist_ok=True)
     with FolderLock(out, what="writing a run"):
         sec = cfg.metrics if cfg is not None else None
-        summ = {
-            **run_summary(result, t0=t0, name=name, metrics_section=sec),
-            "saved": ",".join(formats),
-        }
+        if summary is None:
+            summary = run_summary(result, t0=t0, name=name, metrics_section=sec)
+        summ = {**summary, "saved": ",".join(formats)}
         written = [write_json(out / "metrics.json", summ), write_csv(out / "metrics.csv", [summ])]
         if cfg is not None:
             written.append(write_text(out / "config.toml", resolved_toml(cfg)))

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -37,6 +37,16 @@ class Context:
     band: np.ndarray
     tau_max: np.ndarray
     control_period: float
+    computed: dict = field(default_factory=dict, compare=False, repr=False)
+    """Intermediate series shared by several metrics of one Result, computed once."""
+
+    def track_errors(self, res) -> np.ndarray:
+        """:func:`.series.track_errors` of ``res``, computed on the first call (the six
+        along- and cross-track metrics share them; 12 recomputations took 0.6 s of a
+        90,001-sample run's summary)."""
+        if "track" not in self.computed:
+            self.computed["track"] = series.track_errors(res)
+        return self.computed["track"]
 
 
 @dataclass(frozen=True)
@@ -266,7 +276,7 @@ DECLARED = (
             unit,
             f"{text} of the {which}-track error from t0: eta - eta_d in the path-tangential "
             f"frame at eta_d, along the reference's velocity ({sign})",
-            lambda res, ctx, f=fn, i=col: float(f(res, ctx.t0)[i]),
+            lambda res, ctx, f=fn, i=col: float(f(res, ctx.t0, ctx.track_errors(res))[i]),
             how,
             fields,
             window="t0",

@@ -80,22 +80,31 @@ def track_errors(res) -> np.ndarray:
     return np.column_stack([c * e[:, 0] + s * e[:, 1], -s * e[:, 0] + c * e[:, 1]])
 
 
-def track_iae(res, t0: float = 10.0) -> np.ndarray:
-    """Integral of |along-track| and |cross-track| error from t0; (2,) [m s, m s]."""
+def _track(res, errors):
+    return track_errors(res) if errors is None else errors
+
+
+def track_iae(res, t0: float = 10.0, errors: np.ndarray | None = None) -> np.ndarray:
+    """Integral of |along-track| and |cross-track| error from t0; (2,) [m s, m s].
+
+    ``errors``: :func:`track_errors` of ``res`` when the caller has them already
+    (:func:`~.summary.summary` computes them once for its six track metrics)."""
     t, m = _window(res, t0)
-    return _integral(t, np.abs(track_errors(res)[m]))
+    return _integral(t, np.abs(_track(res, errors)[m]))
 
 
-def track_rms(res, t0: float = 10.0) -> np.ndarray:
-    """Root mean square of the along-track and cross-track errors over [t0, end]; (2,) [m]."""
+def track_rms(res, t0: float = 10.0, errors: np.ndarray | None = None) -> np.ndarray:
+    """Root mean square of the along-track and cross-track errors over [t0, end]; (2,) [m].
+    ``errors`` as for :func:`track_iae`."""
     t, m = _window(res, t0)
-    return np.sqrt(_integral(t, track_errors(res)[m] ** 2) / (t[-1] - t[0]))
+    return np.sqrt(_integral(t, _track(res, errors)[m] ** 2) / (t[-1] - t[0]))
 
 
-def track_peak(res, t0: float = 10.0) -> np.ndarray:
-    """max |along-track| and |cross-track| error over [t0, end]; (2,) [m]."""
+def track_peak(res, t0: float = 10.0, errors: np.ndarray | None = None) -> np.ndarray:
+    """max |along-track| and |cross-track| error over [t0, end]; (2,) [m]. ``errors`` as
+    for :func:`track_iae`."""
     _, m = _window(res, t0)
-    return np.max(np.abs(track_errors(res)[m]), axis=0)
+    return np.max(np.abs(_track(res, errors)[m]), axis=0)
 
 
 def comprehensive_error(res) -> np.ndarray:

@@ -34,6 +34,29 @@ def finish_row(row: dict, rule: FailureRule | None = None) -> dict:
     return row
 
 
+_DERIVED = ("eta_e", "eta_e_dot", "omega")
+"""The series a Result derives on each access and several metrics read."""
+
+
+class _Memo:
+    """A Result whose derived series (:data:`_DERIVED`) are computed on first access and
+    then shared, read-only, by every metric of one :func:`summary` (``eta_e`` alone was
+    read 18 times: 0.28 s of a 90,001-sample run's summary)."""
+
+    def __init__(self, res):
+        self._res = res
+        self._memo: dict = {}
+
+    def __getattr__(self, name: str):
+        if name not in _DERIVED:
+            return getattr(self._res, name)
+        if name not in self._memo:
+            a = getattr(self._res, name)
+            a.setflags(write=False)  # shared: a metric that wrote into it would change others
+            self._memo[name] = a
+        return self._memo[name]
+
+
 def summary(
     res,
     t0: float = 10.0,
@@ -64,6 +87,7 @@ def summary(
         for k in m.keys:
             out[k] = float("nan")
     if len(res.t) >= 2:
+        res = _Memo(res)
         ctx = Context(float(t0), band, series.tau_max_of(res), series.control_period_of(res))
         windowed = res.t[-1] > t0 and np.count_nonzero(res.t >= t0 - 1e-12) >= 2
         for m in DECLARED:
