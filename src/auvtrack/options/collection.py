@@ -73,7 +73,8 @@ class Options:
         return Layout(self, *entries)
 
     def defaults(self) -> dict:
-        return {o.name: o.default for o in self}
+        """``{name: default}`` of every option that has one (not the required ones)."""
+        return {o.name: o.default for o in self if not o.required}
 
     def search_space(self) -> dict[str, tuple[float, float]]:
         """``{name: (low, high)}`` of every tunable number option (the tuner's box)."""
@@ -96,6 +97,8 @@ class Options:
                 raise ConfigError(self.unknown_message(key, owner))
         out = {}
         for opt in self:
+            if opt.required and opt.name not in given:
+                raise ConfigError(f"{opt.name}: required")
             value = given.get(opt.name, opt.default)
             try:
                 out[opt.name] = opt.check(value)
@@ -104,10 +107,15 @@ class Options:
         return out
 
     def signature(self) -> inspect.Signature:
-        """``(self, *, name=default, ...)``: the constructor's signature."""
+        """``(self, *, name=default, ...)``: the constructor's signature (a required
+        option without a default)."""
         params = [inspect.Parameter("self", inspect.Parameter.POSITIONAL_OR_KEYWORD)]
         params += [
-            inspect.Parameter(o.name, inspect.Parameter.KEYWORD_ONLY, default=o.default)
+            inspect.Parameter(
+                o.name,
+                inspect.Parameter.KEYWORD_ONLY,
+                default=inspect.Parameter.empty if o.required else o.default,
+            )
             for o in self
         ]
         return inspect.Signature(params)

@@ -50,6 +50,10 @@ def numpydoc(options: Options) -> str:
             t = "{" + ", ".join(f'"{c}"' for c in o.choices) + "}"
         elif o.kind == "vector":
             t = f"float or ({o.size},)"
+        elif o.kind == "points":
+            t = f"(n, {o.size})"
+        elif o.names:
+            t = f"{o.kind} or " + "{" + ", ".join(f'"{n}"' for n in o.names) + "}"
         lines.append(f"{o.name} : {t}")
         where = ", ".join(x for x in (o.symbol, o.equation) if x)
         unit = f" [{o.unit}]" if o.unit else ""
@@ -57,6 +61,6 @@ def numpydoc(options: Options) -> str:
         doc = o.doc[:1].upper() + o.doc[1:]
         lines.append(
             f"    {doc}{unit}{' (' + where + ')' if where else ''}. "
-            f"Default {o.default_text()}.{rng}"
+            f"{'Required' if o.required else 'Default ' + o.default_text()}.{rng}"
         )
     return "\n".join(lines)

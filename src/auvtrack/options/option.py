@@ -2,9 +2,10 @@
 validity check and the number the kernel sees.
 
 An :class:`Option` holds name, default, kind (number, integer, flag, choice, 3-vector,
-text), unit, the paper's symbol and equation, a one-line description, validity bounds,
-search bounds for a tuner and, for choices, the number the kernel sees. The rest of what
-is derived from it lives beside it: the collection and the constructor's checks in
+list of points, text), unit, the paper's symbol and equation, a one-line description,
+validity bounds, search bounds for a tuner and, for choices, the number the kernel sees.
+The rest of what is derived from it lives beside it: the collection and the constructor's
+checks in
 :mod:`.collection`, the parameter vector in :mod:`.packing`, the pydantic model in
 :mod:`.schema`, the documentation's tables in :mod:`.docs`.
 """
@@ -17,9 +18,23 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["KINDS", "Option", "is_number", "number_text"]
+__all__ = ["KINDS", "REQUIRED", "Option", "is_number", "number_text"]
 
-KINDS = ("float", "int", "bool", "choice", "vector", "str")
+KINDS = ("float", "int", "bool", "choice", "vector", "points", "str")
+
+
+class _Required:
+    """The type of :data:`REQUIRED`; pickles as the one constant."""
+
+    def __repr__(self) -> str:
+        return "REQUIRED"
+
+    def __reduce__(self) -> str:
+        return "REQUIRED"
+
+
+REQUIRED = _Required()
+"""The default of an option that has none: it must be given (a CSV reference's ``path``)."""
 
 
 def is_number(v) -> bool:
@@ -48,9 +63,12 @@ class Option:
         Keyword of the constructor and key in ``[controller]``.
     default
         Value when not given. A number for ``"vector"`` options is broadcast to 3.
-    kind : {"float", "int", "bool", "choice", "vector", "str"}
+        :data:`REQUIRED`: there is none, the key must be given (then give ``kind``).
+    kind : {"float", "int", "bool", "choice", "vector", "points", "str"}
         Inferred from ``default`` and ``choices`` when not given (a tuple default is
-        a vector).
+        a vector). ``"points"`` is a list of points of ``size`` numbers each, at least
+        ``min_count`` of them (waypoints ``[[x, y], ...]``); bounds apply to every
+        coordinate.
     unit, symbol, equation, doc : str
         SI unit ("" when dimensionless), the paper's symbol, where it is defined
         ("eq. (22)", "Section 4", a reference) and a one-line description.
@@ -63,7 +81,14 @@ class Option:
         Allowed strings. A dict maps each to the number packed for the kernel; a
         tuple is a choice the kernel never sees.
     size : int
-        Length of a vector option (3).
+        Length of a vector option, or of each point of a ``"points"`` option (3).
+    min_count : int
+        Fewest points of a ``"points"`` option (0).
+    names : tuple of str
+        A number option (``"float"`` or ``"int"``) may instead be one of these words: a
+        hold is a period [s] or ``"step"`` or ``"controller"``, a smoothing a number or
+        ``"gcv"``. The bounds and validators apply to the number; the default may be a
+        name. A name is never packed for a kernel.
     nullable : bool
         ``None`` is allowed (and then resolved by the controller, e.g. from a rule).
     plant : {"time_step", "tau_max", "mass", "preset"}, optional
@@ -98,13 +123,21 @@ class Option:
     bounded: bool = True
     allow_empty: bool = False
     validators: tuple = ()
+    min_count: int = 0
+    names: tuple[str, ...] = ()
 
     def __post_init__(self):
+        if self.required and not self.kind:
+            raise ValueError(f"option {self.name}: a required option needs its kind")
         kind = self.kind or self._infer_kind()
         object.__setattr__(self, "kind", kind)
         if kind not in KINDS:
             raise ValueError(f"option {self.name}: kind must be one of {KINDS}, got {kind!r}")
-        if kind in ("float", "int", "vector"):
+        if self.names and (kind not in ("float", "int") or self.search is not None):
+            raise ValueError(f"option {self.name}: names are for a number option, not searched")
+        if self.min_count and kind != "points":
+            raise ValueError(f"option {self.name}: min_count is for a list of points")
+        if kind in ("float", "int", "vector", "points"):
             if (self.gt is not None and self.ge is not None) or (
                 self.lt is not None and self.le is not None
             ):
@@ -126,12 +159,19 @@ class Option:
             raise ValueError(f"option {self.name}: a choice needs choices")
         if self.plant not in (None, "time_step", "tau_max", "mass", "preset"):
             raise ValueError(f"option {self.name}: unknown plant value {self.plant!r}")
-        if not (self.nullable and self.default is None):
+        if not (self.nullable and self.default is None) and not self.required:
             self.check(self.default)  # the declaration's own default must be valid
+
+    @property
+    def required(self) -> bool:
+        """No default: the key must be given (``default`` is :data:`REQUIRED`)."""
+        return self.default is REQUIRED
 
     def _infer_kind(self) -> str:
         if self.choices is not None:
             return "choice"
+        if self.names:
+            return "float"  # a number, or one of the names (the default may be a name)
         d = self.default
         if isinstance(d, bool):
             return "bool"
@@ -188,6 +228,11 @@ class Option:
         if value is None and self.nullable:
             return None
         kind = self.kind
+        if self.names:
+            if isinstance(value, str) and value in self.names:
+                return value
+            if not is_number(value):
+                raise ValueError(f"expected {self.number_or_names()}, got {value!r}")
         if kind == "bool":
             if not isinstance(value, (bool, np.bool_)):
                 raise ValueError(f"expected true or false, got {value!r}")
@@ -220,7 +265,37 @@ class Option:
             if bad:
                 raise ValueError(f"must be {bad}, got {out}")
             return out
+        if kind == "points":
+            return self._check_points(value)
         return self._check_vector(value)
+
+    def number_or_names(self) -> str:
+        """What a number option with :attr:`names` takes, e.g. ``a number [s] or one of
+        ['step', 'controller']``, for its messages."""
+        unit = f" [{self.unit}]" if self.unit else ""
+        return f"a number{unit} or one of {list(self.names)}"
+
+    def count_error(self, n: int) -> str | None:
+        """The reason ``n`` points are too few for a ``"points"`` option, or None."""
+        if n < self.min_count:
+            return f"expected at least {self.min_count} points, got {n}"
+        return None
+
+    def _check_points(self, value) -> np.ndarray:
+        if isinstance(value, str) or not isinstance(value, (list, tuple, np.ndarray)):
+            raise ValueError(f"expected a list of points, got {value!r}")
+        points = []
+        for i, point in enumerate(value):
+            try:
+                if is_number(point):  # a point is never broadcast from one number
+                    raise ValueError(f"expected {self.size} values, got {point!r}")
+                points.append(self._check_vector(point))
+            except ValueError as exc:
+                raise ValueError(f"point {i}: {exc}") from None
+        bad = self.count_error(len(points))
+        if bad:
+            raise ValueError(bad)
+        return np.array(points, dtype=np.float64).reshape(len(points), self.size)
 
     def _check_vector(self, value) -> np.ndarray:
         if is_number(value):
@@ -246,6 +321,8 @@ class Option:
         """``value`` (checked) as the kernel sees it: choices by their code, flags 1/0."""
         if self.kind == "str":
             raise ValueError(f"option {self.name}: a string option is not packed for a kernel")
+        if self.kind == "points" or (self.names and isinstance(value, str)):
+            raise ValueError(f"option {self.name}: {value!r} is not packed for a kernel")
         if self.kind == "choice":
             if not isinstance(self.choices, dict):
                 raise ValueError(f"option {self.name}: its choices have no codes to pack")
@@ -258,21 +335,36 @@ class Option:
 
     # --- descriptions ---------------------------------------------------------
     def type_text(self) -> str:
-        """``float``, ``int``, ``bool``, ``float[3]`` or the choices, for tables."""
+        """``float``, ``int``, ``bool``, ``float[3]``, a list of points, the choices or a
+        number and its names, for tables."""
         if self.kind == "vector":
             return f"float[{self.size}]"
+        if self.kind == "points":
+            return f"list of float[{self.size}]" + (
+                f" (at least {self.min_count})" if self.min_count else ""
+            )
+        if self.names:
+            return " \\| ".join([self.kind, *(f'"{n}"' for n in self.names)])
         if self.kind == "choice":
             return " \\| ".join(f'"{c}"' for c in self.choices or ())  # never None here
         return self.kind + (" or none" if self.nullable else "")
 
     def default_text(self) -> str:
         d = self.default
+        if self.required:
+            return "required"
         if d is None:
             return "none"
         if isinstance(d, bool):
             return "true" if d else "false"
         if isinstance(d, str):
             return f'"{d}"'
+        if self.kind == "points":
+            return (
+                "["
+                + ", ".join("[" + ", ".join(number_text(float(v)) for v in p) + "]" for p in d)
+                + "]"
+            )
         if isinstance(d, (tuple, list, np.ndarray)):
             return "[" + ", ".join(number_text(float(v)) for v in d) + "]"
         return number_text(float(d)) if isinstance(d, float) else str(d)

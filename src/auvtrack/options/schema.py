@@ -34,6 +34,10 @@ def annotation(opt: Option):
         t = str
     elif opt.kind == "choice":
         t = Literal[tuple(opt.choices or ())]
+    elif opt.names:  # a number or one of the names
+        t = (int if opt.kind == "int" else float) | Literal[opt.names]
+    elif opt.kind == "points":
+        t = list[Annotated[list[float], Field(min_length=opt.size, max_length=opt.size)]]
     elif opt.kind == "int":
         t = int
     elif opt.kind == "float":
@@ -78,12 +82,13 @@ def options_model(options: Options, kind: str):
         if opt.search is not None:
             extra["search"] = list(opt.search)
         bounds = (
-            {}
-            if opt.kind == "vector"
+            {}  # a vector's bounds are its elements'; a name or a point has none (check)
+            if opt.kind in ("vector", "points") or opt.names
             else {k: getattr(opt, k) for k in BOUNDS if getattr(opt, k) is not None}
         )
         check = _validator(opt)
-        default = check(opt.default)  # defaults in the model's own form (a vector: 3)
+        # defaults in the model's own form (a vector: 3); ... makes a required field
+        default = ... if opt.required else check(opt.default)
         fields[opt.name] = (
             Annotated[annotation(opt), BeforeValidator(check)],
             Field(default, description=opt.doc, json_schema_extra=extra, **bounds),
