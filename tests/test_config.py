@@ -233,8 +233,11 @@ BAD = [
     ({"sensor_noise": {"eta_std": [0.1, 0.1]}}, "sensor_noise.eta_std: expected 3 values"),
     ({"sensor_noise": {"enabled": "yes"}}, "sensor_noise.enabled: expected true or false"),
     ({"sensor_noise": {"hold": 0}}, "sensor_noise.hold: must be positive, got 0"),
-    ({"sensor_noise": {"hold": "sample"}}, "sensor_noise.hold: expected a period [s] or one of"),
-    ({"sensor_noise": {"hold": True}}, "sensor_noise.hold: expected a period [s] or one of"),
+    # hold is declared as a number [s] that may be one of the names (Option.names): the
+    # message is that declaration's, the same for every such key
+    ({"sensor_noise": {"hold": "sample"}}, "sensor_noise.hold: expected a number [s] or one of"),
+    ({"sensor_noise": {"hold": True}}, "sensor_noise.hold: expected a number [s] or one of"),
+    ({"sensor_noise": {"hold": 1e-12}}, "sensor_noise.hold: must be at least 1e-09 s, got 1e-12"),
     (
         {"sensor_noise": {"correlation_time": -0.1}},
         "sensor_noise.correlation_time: must be non-negative",

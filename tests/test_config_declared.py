@@ -3,7 +3,10 @@ table follow from the declaration, and errors read as before."""
 
 from __future__ import annotations
 
+import json
+import pickle
 import re
+import sys
 import tomllib
 from pathlib import Path
 
@@ -17,21 +20,27 @@ from auvtrack.config import (
     CircleConfig,
     Config,
     CrossflowConfig,
+    CsvConfig,
     CurrentConfig,
     DisturbanceSeriesConfig,
     FigureEightConfig,
     InitialConfig,
     LawnmowerConfig,
     LineConfig,
+    MeasurementGroupConfig,
     MetricsConfig,
+    SensorNoiseConfig,
     SimulationConfig,
     SineConfig,
     WavesConfig,
+    WaypointsConfig,
+    load_config,
     parse_config,
     resolved_toml,
 )
 from auvtrack.config.declared import Declared, section_keys, section_model
 from auvtrack.config.effects import EFFECT_SECTIONS
+from auvtrack.config.sections import SENSOR_NOISE
 from auvtrack.controllers.options import Option, Options
 from auvtrack.environment.registry import EFFECTS
 
@@ -41,6 +50,7 @@ DECLARED = {
     "initial": InitialConfig,
     "metrics": MetricsConfig,
     "current": CurrentConfig,
+    "sensor_noise": SensorNoiseConfig,
     "vehicle.crossflow": CrossflowConfig,
     "waves": WavesConfig,
     "disturbance": DisturbanceSeriesConfig,
@@ -53,6 +63,8 @@ DECLARED_REFERENCES = {
     "line": LineConfig,
     "lawnmower": LawnmowerConfig,
     "figure8": FigureEightConfig,
+    "waypoints": WaypointsConfig,
+    "csv": CsvConfig,
 }
 # keys the table lists that the loader moves elsewhere (actuators.tau_max -> vehicle.tau_max)
 MOVED = {"actuators": ["actuators.tau_max"]}
@@ -92,6 +104,9 @@ def test_model_follows_the_declaration(model):
     for opt in declared:
         field = model.model_fields[opt.name]
         assert field.description == opt.doc
+        if opt.required:  # a CSV reference's path: no default, the key must be given
+            assert field.is_required()
+            continue
         default = list(opt.default) if opt.kind == "vector" else opt.default
         assert field.default == default
 
@@ -163,6 +178,38 @@ def test_resolved_toml_comments_are_the_declared_docs(title):
             {"reference": {"kind": "figure8", "period": 1e-4}},
             "reference.period: must be at least 0.001 s, got 0.0001",
         ),
+        (
+            {"sensor_noise": {"eta_std": [0.1, 2e3, 0]}},
+            "sensor_noise.eta_std[1]: must be at most 1000, got 2000.0",
+        ),
+        ({"sensor_noise": {"stop": 0}}, "sensor_noise.stop: must be positive, got 0"),
+        ({"sensor_noise": {"hold": -0.5}}, "sensor_noise.hold: must be positive, got -0.5"),
+        (
+            {"sensor_noise": {"hold": "sample"}},
+            "sensor_noise.hold: expected a number [s] or one of ['step', 'controller'], "
+            "got 'sample'",
+        ),
+        (
+            {"sensor_noise": {"hold": [0.1]}},
+            "sensor_noise.hold: expected a number [s] or one of ['step', 'controller'], got [0.1]",
+        ),
+        (
+            {"reference": {"kind": "waypoints", "waypoints": [[0, 0]]}},
+            "reference.waypoints: expected at least 2 points, got 1",
+        ),
+        (
+            {"reference": {"kind": "waypoints", "waypoints": [[0, 0], [1, "a"]]}},
+            "reference.waypoints[1][1]: expected a number, got 'a'",
+        ),
+        (
+            {"reference": {"kind": "waypoints", "waypoints": [0, 1]}},
+            "reference.waypoints[0]: expected a list, got 0",
+        ),
+        ({"reference": {"kind": "csv"}}, "reference.path: required"),
+        (
+            {"reference": {"kind": "csv", "path": "t.csv", "smoothing": True}},
+            "reference.smoothing: expected a number or one of ['gcv'], got True",
+        ),
     ],
 )
 def test_errors_name_the_key(data, message):
@@ -225,3 +272,83 @@ def test_every_registered_effect_with_keys_has_its_section():
         assert Config.model_fields[effect.name].annotation is model
     # bound by its name in its module, so a config pickles by reference
     assert auvtrack.config.effects.WindConfig is EFFECT_SECTIONS["wind"]
+
+
+def _written_once(model) -> None:
+    source = Path(sys.modules[model.__module__].__file__).read_text(encoding="utf-8")
+    written = model.__mro__[1]  # the class written, decorated: the model's base
+    assert written.__name__ == model.__name__ and written.__doc__ == model.__doc__
+    assert f"class {model.__name__}(" in source
+    for line in model.__doc__.splitlines():
+        if line.strip():
+            assert source.count(line.strip()) == 1, line  # the docstring, once
+
+
+@pytest.mark.parametrize(
+    "model",
+    [
+        *(m for m in DECLARED.values() if m not in EFFECT_SECTIONS.values()),
+        *DECLARED_REFERENCES.values(),
+        MeasurementGroupConfig,
+        Config,
+    ],
+    ids=lambda m: m.__name__,
+)
+def test_each_docstring_is_written_once(model):
+    _written_once(model)
+    # bound by its own name in its module, so an instance pickles by reference
+    assert getattr(sys.modules[model.__module__], model.__name__) is model
+
+
+def test_a_config_with_the_new_sections_pickles():
+    c = load_config(ROOT / "examples" / "csv_reference.toml")
+    c = c.model_copy(update={"sensor_noise": SensorNoiseConfig(enabled=True, hold=0.05)})
+    assert pickle.loads(pickle.dumps(c)) == c
+    w = parse_config({"reference": {"kind": "waypoints", "waypoints": [[0, 0], [5, 1]]}})
+    assert pickle.loads(pickle.dumps(w)) == w
+
+
+def _reference_config(kind: str):
+    if kind == "csv":  # its path is required, and the file must cover the run
+        return load_config(ROOT / "examples" / "csv_reference.toml")
+    return parse_config({"reference": {"kind": kind}})
+
+
+@pytest.mark.parametrize("kind", sorted(DECLARED_REFERENCES))
+def test_resolved_toml_comments_of_each_reference_kind(kind):
+    text = resolved_toml(_reference_config(kind))
+    section = text.split("[reference]\n", 1)[1].split("\n\n", 1)[0]
+    lines = section.splitlines()
+    assert [line.split(" = ")[0].removeprefix("# ") for line in lines] == (
+        DECLARED_REFERENCES[kind].declaration.names()
+    )
+    for opt, line in zip(DECLARED_REFERENCES[kind].declaration, lines, strict=True):
+        assert line.endswith(f"  # {opt.doc}")
+
+
+def test_resolved_toml_keeps_a_name_or_a_number():
+    for hold in ("controller", 0.25):
+        c = parse_config({"sensor_noise": {"enabled": True, "hold": hold}})
+        text = resolved_toml(c)
+        assert f"hold = {json.dumps(hold)}  # sample-and-hold period [s]" in text
+        assert parse_config(tomllib.loads(text)) == c
+    c = _reference_config("csv")
+    c = c.model_copy(update={"reference": c.reference.model_copy(update={"smoothing": 0.0})})
+    assert "smoothing = 0.0  # " in resolved_toml(c)
+
+
+@pytest.mark.parametrize("title", sorted(DECLARED))
+def test_docs_table_units_are_the_declared_ones(title):
+    """A unit the configuration page writes beside a key, ``simulation.duration`` [s], is
+    the key's declared unit."""
+    row = next(line for line in _page() if line.startswith(f"| `[{title}]` |"))
+    declared = DECLARED[title].declaration
+    for key, unit in re.findall(rf"`{re.escape(title)}\.([a-z0-9_]+)` \[([^\]]+)\]", row):
+        assert unit == declared[key].unit, key
+
+
+def test_sensor_noise_row_gives_every_unit():
+    row = next(line for line in _page() if line.startswith("| `[sensor_noise]` |"))
+    for opt in SENSOR_NOISE:
+        if opt.unit:
+            assert f"`sensor_noise.{opt.name}` [{opt.unit}]" in row

@@ -141,9 +141,11 @@ BAD = [
         {"kind": "lawnmower", "heading": 1.0},
         "reference.heading: unknown key; did you mean 'heading_deg'",
     ),
+    # the count is the declaration's (Option kind "points", min_count=2), checked by the
+    # schema before the reference is built: its message says points, the path names the key
     (
         {"kind": "waypoints", "waypoints": [[0, 0]]},
-        "reference.waypoints: expected at least 2 waypoints, got 1",
+        "reference.waypoints: expected at least 2 points, got 1",
     ),
     (
         {"kind": "waypoints", "waypoints": [[0, 0], [1, 1], [1, 1]]},
@@ -163,13 +165,15 @@ BAD = [
         {"kind": "csv", "path": "/nonexistent/track.csv"},
         "reference.path: /nonexistent/track.csv: no such file",
     ),
+    # smoothing is declared as a number >= 0 that may be "gcv" (Option.names): a word
+    # outside the names and a number out of bounds each get their own reason
     (
         {"kind": "csv", "path": "x.csv", "smoothing": "auto"},
-        'reference.smoothing: expected "gcv" or a number >= 0',
+        "reference.smoothing: expected a number or one of ['gcv'], got 'auto'",
     ),
     (
         {"kind": "csv", "path": "x.csv", "smoothing": -1.0},
-        'reference.smoothing: expected "gcv" or a number >= 0',
+        "reference.smoothing: must be non-negative, got -1.0",
     ),
     (
         {"kind": "spiral"},

@@ -15,11 +15,9 @@ See :class:`auvtrack.environment.OceanCurrent`. The speed's noise is seeded by
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from ..controllers.options import Option, Options
 from ..environment import OceanCurrent
-from .declared import Declared, section_model
+from .declared import Declared, declared
 from .fields import _rad
 from .limits import MAX_HEADING_DEG, MAX_SPEED
 
@@ -55,18 +53,10 @@ CURRENT = Options(
 )
 """The keys of ``[current]``, declared once (schema, resolved TOML, docs)."""
 
-if TYPE_CHECKING:
 
-    class CurrentConfig(Declared):
-        """``[current]``: ocean current (Fossen 2021, §6.7 and §8.3)."""
-
-else:
-    CurrentConfig = section_model(
-        "CurrentConfig",
-        CURRENT,
-        "``[current]``: ocean current (Fossen 2021, §6.7 and §8.3).",
-        __name__,
-    )
+@declared(CURRENT)
+class CurrentConfig(Declared):
+    """``[current]``: ocean current (Fossen 2021, §6.7 and §8.3)."""
 
 
 def check_current(cc: CurrentConfig, time_step: float) -> None:

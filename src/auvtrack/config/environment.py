@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,7 +23,7 @@ from ..actuators import ActuatorDynamics
 from ..controllers.options import Option, Options
 from ..environment import DisturbanceSeries, Environment, Waves
 from ..environment import waves as waves_limits
-from .declared import Declared, section_model
+from .declared import Declared, declared
 from .effects import EFFECT_SECTIONS
 from .fields import _rad
 from .limits import MAX_HEADING_DEG
@@ -105,36 +104,19 @@ ACTUATORS = Options(
 """The keys of ``[actuators]`` (its ``tau_max`` is resolved into ``[vehicle]``)."""
 
 
-if TYPE_CHECKING:
+@declared(WAVES)
+class WavesConfig(Declared):
+    """``[waves]``: a JONSWAP-shaped wave-like disturbance force (not a seakeeping model)."""
 
-    class WavesConfig(Declared):
-        """``[waves]``: a JONSWAP-shaped wave-like disturbance force (not a seakeeping model)."""
 
-    class DisturbanceSeriesConfig(Declared):
-        """``[disturbance]``: a force series [X, Y, N] from a CSV (header, columns t,X,Y,N)."""
+@declared(DISTURBANCE)
+class DisturbanceSeriesConfig(Declared):
+    """``[disturbance]``: a force series [X, Y, N] from a CSV (header, columns t,X,Y,N)."""
 
-    class ActuatorsConfig(Declared):
-        """``[actuators]``: first-order thrust lag and rate limits, beyond eq. (2)."""
 
-else:
-    WavesConfig = section_model(
-        "WavesConfig",
-        WAVES,
-        "``[waves]``: a JONSWAP-shaped wave-like disturbance force (not a seakeeping model).",
-        __name__,
-    )
-    DisturbanceSeriesConfig = section_model(
-        "DisturbanceSeriesConfig",
-        DISTURBANCE,
-        "``[disturbance]``: a force series [X, Y, N] from a CSV (header, columns t,X,Y,N).",
-        __name__,
-    )
-    ActuatorsConfig = section_model(
-        "ActuatorsConfig",
-        ACTUATORS,
-        "``[actuators]``: first-order thrust lag and rate limits, beyond eq. (2).",
-        __name__,
-    )
+@declared(ACTUATORS)
+class ActuatorsConfig(Declared):
+    """``[actuators]``: first-order thrust lag and rate limits, beyond eq. (2)."""
 
 
 def move_tau_max(data: dict) -> dict:

@@ -10,14 +10,14 @@ config lists every value the profile filled. ``"ideal"`` (the default) fills not
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import Annotated, Any
 
 import numpy as np
 from pydantic import Field, field_validator
 
 from ..controllers.options import Option, Options
 from ..measurement import PROFILES, REALISTIC, ChannelGroup, Measurement, realistic_actuators
-from .declared import Declared, section_model
+from .declared import Declared, declared
 from .fields import _length, _Section
 
 __all__ = [
@@ -105,23 +105,14 @@ class _GroupBase(Declared):
         return v
 
 
-if TYPE_CHECKING:
+@declared(LOOP)
+class LoopConfig(Declared):
+    """``[loop]``: the loop profile."""
 
-    class LoopConfig(Declared):
-        """``[loop]``: the loop profile."""
 
-    class MeasurementGroupConfig(_GroupBase):
-        """``[measurement.pose]`` / ``[measurement.velocity]``: one channel group."""
-
-else:
-    LoopConfig = section_model("LoopConfig", LOOP, "``[loop]``: the loop profile.", __name__)
-    MeasurementGroupConfig = section_model(
-        "MeasurementGroupConfig",
-        MEASUREMENT_GROUP,
-        "``[measurement.pose]`` / ``[measurement.velocity]``: one channel group.",
-        __name__,
-        base=_GroupBase,
-    )
+@declared(MEASUREMENT_GROUP)
+class MeasurementGroupConfig(_GroupBase):
+    """``[measurement.pose]`` / ``[measurement.velocity]``: one channel group."""
 
 
 class MeasurementConfig(_Section):

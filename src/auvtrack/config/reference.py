@@ -13,14 +13,15 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Literal, Self
+from typing import Annotated, Self
 
-from pydantic import BeforeValidator, Field
+from pydantic import Field
 
 from ..controllers.options import Option, Options
+from ..options import REQUIRED
 from ..references import make_reference
-from .declared import Declared, section_model
-from .fields import Vec2, _rad, _Section
+from .declared import Declared, declared
+from .fields import _rad
 from .limits import (
     MAX_COUNT,
     MAX_HEADING_DEG,
@@ -28,7 +29,6 @@ from .limits import (
     MAX_SPEED,
     MIN_PERIOD,
     MIN_RADIUS,
-    Speed,
     _at_least,
 )
 
@@ -108,38 +108,25 @@ LAWNMOWER = Options(
 )
 """The keys of ``[reference] kind = "lawnmower"``."""
 
-if TYPE_CHECKING:
 
-    class SineConfig(Declared):
-        """Paper reference: x_d = speed t, y_d = amplitude sin(t/period), psi_d tangent
-        heading."""
+@declared(SINE)
+class SineConfig(Declared):
+    """Paper reference: x_d = speed t, y_d = amplitude sin(t/period), psi_d tangent heading."""
 
-    class CircleConfig(Declared):
-        """Circle from the origin heading +x."""
 
-    class LineConfig(Declared):
-        """Straight line from the origin."""
+@declared(CIRCLE)
+class CircleConfig(Declared):
+    """Circle from the origin heading +x."""
 
-    class LawnmowerConfig(Declared):
-        """Survey lines joined by U-turns of ``turn_radius``, at constant speed."""
 
-else:
-    SineConfig = section_model(
-        "SineConfig",
-        SINE,
-        "Paper reference: x_d = speed t, y_d = amplitude sin(t/period), psi_d tangent heading.",
-        __name__,
-    )
-    CircleConfig = section_model(
-        "CircleConfig", CIRCLE, "Circle from the origin heading +x.", __name__
-    )
-    LineConfig = section_model("LineConfig", LINE, "Straight line from the origin.", __name__)
-    LawnmowerConfig = section_model(
-        "LawnmowerConfig",
-        LAWNMOWER,
-        "Survey lines joined by U-turns of ``turn_radius``, at constant speed.",
-        __name__,
-    )
+@declared(LINE)
+class LineConfig(Declared):
+    """Straight line from the origin."""
+
+
+@declared(LAWNMOWER)
+class LawnmowerConfig(Declared):
+    """Survey lines joined by U-turns of ``turn_radius``, at constant speed."""
 
 
 FIGURE_EIGHT = Options(
@@ -192,62 +179,66 @@ FIGURE_EIGHT = Options(
 """The keys of ``[reference] kind = "figure8"``."""
 
 
-class _FigureEight(Declared):
+@declared(FIGURE_EIGHT)
+class FigureEightConfig(Declared):
+    """Figure-eight through ``center`` (lemniscate of Gerono or Bernoulli), heading along it.
+
+    Give ``period`` or ``speed`` (the mean speed, perimeter / period); the resolved config
+    holds both. Neither: speed 1 m/s.
+    """
+
     def resolved(self, ref) -> Self:
         """The section with both ``period`` and ``speed``, as the built reference has them."""
         return self.model_copy(update={"period": ref.period, "speed": ref.speed})
 
 
-_FIGURE_EIGHT_DOC = (
-    "Figure-eight through ``center`` (lemniscate of Gerono or Bernoulli), heading along it.\n\n"
-    "Give ``period`` or ``speed`` (the mean speed, perimeter / period); the resolved config\n"
-    "holds both. Neither: speed 1 m/s."
+WAYPOINTS = Options(
+    _kind("waypoints"),
+    Option(
+        "waypoints",
+        [[0.0, 0.0], [20.0, 0.0], [30.0, 10.0], [30.0, 30.0]],
+        kind="points",
+        size=2,
+        min_count=2,  # a spline needs two; a path that turns back is refused when built
+        unit="m",
+        doc="[x, y] pairs [m], at least 2, passed in order",
+        bounded=False,
+    ),
+    _speed("speed along the path [m/s]"),
 )
+"""The keys of ``[reference] kind = "waypoints"``."""
 
-if TYPE_CHECKING:
+CSV = Options(
+    _kind("csv"),
+    Option(
+        "path",
+        REQUIRED,
+        kind="str",
+        doc="CSV file; relative to the config file's folder",
+    ),
+    Option(
+        "smoothing",
+        "gcv",
+        names=("gcv",),
+        doc='smoothing spline lam; "gcv" = by cross-validation, 0 interpolates',
+        ge=0,
+        bounded=False,  # any lam >= 0 is a spline (large: a straight line)
+    ),
+)
+"""The keys of ``[reference] kind = "csv"``."""
 
-    class FigureEightConfig(_FigureEight):
-        """Figure-eight through ``center`` (lemniscate of Gerono or Bernoulli)."""
 
-else:
-    FigureEightConfig = section_model(
-        "FigureEightConfig", FIGURE_EIGHT, _FIGURE_EIGHT_DOC, __name__, base=_FigureEight
-    )
-
-
-class WaypointsConfig(_Section):
+@declared(WAYPOINTS)
+class WaypointsConfig(Declared):
     """Waypoints passed in order at constant speed along a C2 spline (natural cubic)."""
 
-    kind: Literal["waypoints"] = Field("waypoints", description="reference type: " + _KINDS)
-    waypoints: list[Vec2] = Field(
-        [[0.0, 0.0], [20.0, 0.0], [30.0, 10.0], [30.0, 30.0]],
-        description="[x, y] pairs [m], at least 2, passed in order",
-    )
-    speed: Speed = Field(1.0, description="speed along the path [m/s]")
 
-
-def _smoothing(value):
-    ok = (
-        value == "gcv"
-        if isinstance(value, str)
-        else (isinstance(value, (int, float)) and not isinstance(value, bool) and value >= 0)
-    )
-    if not ok:
-        raise ValueError(f'expected "gcv" or a number >= 0, got {value!r}')
-    return value if isinstance(value, str) else float(value)
-
-
-class CsvConfig(_Section):
+@declared(CSV)
+class CsvConfig(Declared):
     """A recorded track: CSV with header t, x, y, psi [rad] (or psi_deg [deg])."""
 
-    kind: Literal["csv"] = Field("csv", description="reference type: " + _KINDS)
-    path: str = Field(description="CSV file; relative to the config file's folder")
-    smoothing: Annotated[str | float, BeforeValidator(_smoothing)] = Field(
-        "gcv", description='smoothing spline lam; "gcv" = by cross-validation, 0 interpolates'
-    )
 
-
-REFERENCE_KINDS: dict[str, type[_Section]] = {
+REFERENCE_KINDS: dict[str, type[Declared]] = {
     "sine": SineConfig,
     "circle": CircleConfig,
     "line": LineConfig,

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from pydantic import Field, create_model, field_validator, model_validator
+from pydantic import Field, create_model, model_validator
 
 from ..controllers.options import Option, Options
 from ..metrics import METRIC_OPTIONS
 from ..sensors import HOLD_NAMES
 from .controller import ControllerConfig
 from .current import CurrentConfig
-from .declared import Declared, section_model
+from .declared import Declared, declared
 from .effects import EFFECT_SECTIONS
 from .environment import (
     ActuatorsConfig,
@@ -21,7 +21,7 @@ from .environment import (
     switch_on_given,
 )
 from .fields import NonNegFloat, PosFloat, Vec2, Vec3, Vec3NonNeg, Vec3Pos, _length, _Section  # noqa: F401
-from .limits import MAX_HEADING_DEG, MAX_SEED, MIN_TIME_STEP, NoiseStd3, _at_least
+from .limits import MAX_HEADING_DEG, MAX_NOISE_STD, MAX_SEED, MIN_TIME_STEP, _at_least
 from .loop import LoopConfig, MeasurementConfig
 from .reference import ReferenceConfig, SineConfig
 from .vehicle import VehicleConfig
@@ -82,66 +82,74 @@ INITIAL = Options(
         bounded=False,
     ),
 )
-"""The keys of ``[initial]``: eta(0) and nu(0)."""
+"""The keys of ``[initial]`` (:class:`InitialConfig`)."""
 
 METRICS = METRIC_OPTIONS  # declared beside the metrics they set (auvtrack.metrics.options)
 """The keys of ``[metrics]``."""
 
-if TYPE_CHECKING:
-
-    class SimulationConfig(Declared):
-        """``[simulation]``: timing, seed and stop rule of one run."""
-
-    class InitialConfig(Declared):
-        """``[initial]``: eta(0) and nu(0)."""
-
-    class MetricsConfig(Declared):
-        """``[metrics]``."""
-
-else:
-    SimulationConfig = section_model(
-        "SimulationConfig",
-        SIMULATION,
-        "``[simulation]``: timing, seed and stop rule of one run.",
-        __name__,
-    )
-    InitialConfig = section_model(
-        "InitialConfig", INITIAL, "``[initial]``: eta(0) and nu(0).", __name__
-    )
-    MetricsConfig = section_model("MetricsConfig", METRICS, "``[metrics]``.", __name__)
-
-
-class SensorNoiseConfig(_Section):
-    """``[sensor_noise]``: Gaussian noise on the measurements (Remark 6)."""
-
-    enabled: bool = Field(False, description="add the noise (Remark 6, Table 2)")
-    eta_std: NoiseStd3 = Field([0.1, 0.1, 0.02], description="std on x, y [m] and psi [rad]")
-    nu_std: NoiseStd3 = Field([0.0, 0.0, 0.0], description="std on u, v [m/s] and r [rad/s]")
-    start: NonNegFloat = Field(50.0, description="noise on for start < t < stop [s]")
-    stop: PosFloat = Field(55.0, description="end of the noise window [s]")
-    hold: float | str = Field(
+SENSOR_NOISE = Options(
+    Option("enabled", False, doc="add the noise (Remark 6, Table 2)"),
+    Option(
+        "eta_std",
+        [0.1, 0.1, 0.02],
+        unit="m, m, rad",
+        doc="std on x, y [m] and psi [rad]",
+        ge=0,
+        le=MAX_NOISE_STD,
+    ),
+    Option(
+        "nu_std",
+        [0.0, 0.0, 0.0],
+        unit="m/s, m/s, rad/s",
+        doc="std on u, v [m/s] and r [rad/s]",
+        ge=0,
+        le=MAX_NOISE_STD,
+    ),
+    # the window is checked against itself (stop > start) and the run when loaded
+    Option("start", 50.0, unit="s", doc="noise on for start < t < stop [s]", ge=0, bounded=False),
+    Option("stop", 55.0, unit="s", doc="end of the noise window [s]", gt=0, bounded=False),
+    Option(
+        "hold",
         "step",
-        description='sample-and-hold period [s], or "step" (new value every plant '
+        unit="s",
+        names=HOLD_NAMES,
+        doc='sample-and-hold period [s], or "step" (new value every plant '
         'step) or "controller" (every controller sample)',
-    )
-    correlation_time: NonNegFloat = Field(
-        0.0, description="first-order Gauss-Markov correlation time [s]; 0 = white"
-    )
+        gt=0,
+        # t / hold must stay a countable number of windows
+        validators=(_at_least(MIN_TIME_STEP, "s"),),
+        bounded=False,  # any period from MIN_TIME_STEP up, as the sensors take it
+    ),
+    Option(
+        "correlation_time",
+        0.0,
+        unit="s",
+        doc="first-order Gauss-Markov correlation time [s]; 0 = white",
+        ge=0,
+        bounded=False,
+    ),
+)
+"""The keys of ``[sensor_noise]`` (:class:`SensorNoiseConfig`)."""
 
-    @field_validator("hold", mode="before")
-    @classmethod
-    def _hold(cls, v):
-        if isinstance(v, str):
-            if v not in HOLD_NAMES:
-                raise ValueError(f"expected a period [s] or one of {list(HOLD_NAMES)}, got {v!r}")
-            return v
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise ValueError(f"expected a period [s] or one of {list(HOLD_NAMES)}, got {v!r}")
-        if not v > 0:
-            raise ValueError(f"must be positive, got {v!r}")
-        if v < MIN_TIME_STEP:  # t / hold must stay a countable number of windows
-            raise ValueError(f"must be at least {MIN_TIME_STEP:g} s, got {v!r}")
-        return float(v)
+
+@declared(SIMULATION)
+class SimulationConfig(Declared):
+    """``[simulation]``: timing, seed and stop rule of one run."""
+
+
+@declared(INITIAL)
+class InitialConfig(Declared):
+    """``[initial]``: eta(0) and nu(0)."""
+
+
+@declared(METRICS)
+class MetricsConfig(Declared):
+    """``[metrics]``: the metrics' start time and a verdict's failure rules."""
+
+
+@declared(SENSOR_NOISE)
+class SensorNoiseConfig(Declared):
+    """``[sensor_noise]``: Gaussian noise on the measurements (Remark 6)."""
 
 
 class _Sections(_Section):
@@ -189,23 +197,21 @@ class _Sections(_Section):
         return data
 
 
-_CONFIG_DOC = "A whole, validated and resolved configuration. Build with :func:`parse_config`."
+def _with_effect_sections(cls: type[_Sections]) -> Any:
+    """``cls`` (its name, module and docstring) with a field per registered effect's section
+    (:data:`.effects.EFFECT_SECTIONS`), made at run time."""
+    fields: dict[str, Any] = {
+        title: (model, Field(default_factory=model)) for title, model in EFFECT_SECTIONS.items()
+    }
+    return create_model(
+        cls.__name__, __base__=cls, __doc__=cls.__doc__, __module__=cls.__module__, **fields
+    )
 
-if TYPE_CHECKING:
 
-    class Config(_Sections):
-        """A whole, validated and resolved configuration. Build with :func:`parse_config`."""
+@_with_effect_sections
+class Config(_Sections):
+    """A whole, validated and resolved configuration. Build with :func:`parse_config`."""
 
+    if TYPE_CHECKING:
         # the sections of the registered effects are made at run time: for the type checker
         def __getattr__(self, name: str) -> Any: ...
-
-else:
-    Config = create_model(
-        "Config",
-        __base__=_Sections,
-        __doc__=_CONFIG_DOC,
-        __module__=__name__,
-        **{
-            title: (model, Field(default_factory=model)) for title, model in EFFECT_SECTIONS.items()
-        },
-    )

@@ -46,7 +46,7 @@ from pydantic import Field, ValidationInfo, model_validator
 from .._validation import ConfigError
 from ..controllers.options import Option, Options
 from ..vehicles import DAMPING_TERMS, DISTURBANCE_TERMS, PRESETS, CrossflowDrag, Vehicle, preset
-from .declared import Declared, section_model
+from .declared import Declared, declared
 from .fields import PosFloat, Vec3, Vec3NonNeg, Vec3Pos, _length, _Section
 from .limits import MAX_COUNT
 
@@ -147,18 +147,10 @@ CROSSFLOW = Options(
 )
 """The keys of ``[vehicle.crossflow]``, declared once (schema, resolved TOML, docs)."""
 
-if TYPE_CHECKING:
 
-    class CrossflowConfig(Declared):
-        """``[vehicle.crossflow]``: strip-theory cross-flow drag in sway and yaw."""
-
-else:
-    CrossflowConfig = section_model(
-        "CrossflowConfig",
-        CROSSFLOW,
-        "``[vehicle.crossflow]``: strip-theory cross-flow drag in sway and yaw.",
-        __name__,
-    )
+@declared(CROSSFLOW)
+class CrossflowConfig(Declared):
+    """``[vehicle.crossflow]``: strip-theory cross-flow drag in sway and yaw."""
 
 
 _SCALARS = ("rigid_body_mass", "x_g", "inertia_z")
