@@ -55,12 +55,12 @@ def number_text(v: float) -> str:
 
 @dataclass(frozen=True)
 class Option:
-    """One controller option.
+    """One declared option: a controller's, or a key of a config section.
 
     Parameters
     ----------
     name : str
-        Keyword of the constructor and key in ``[controller]``.
+        Keyword of the constructor and key in ``[controller]``, or the key of a section.
     default
         Value when not given. A number for ``"vector"`` options is broadcast to 3.
         :data:`REQUIRED`: there is none, the key must be given (then give ``kind``).
