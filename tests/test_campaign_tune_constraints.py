@@ -12,6 +12,7 @@ from auvtrack.campaign.tune import parse_tune, trial_cost, tune
 from auvtrack.campaign.tuning.constraints import conditions_broken, trial_constraints
 from auvtrack.campaign.tuning.files import pareto_front
 from auvtrack.campaign.tuning.optimiser import apply_profile, study_spec
+from auvtrack.campaign.tuning.record import record_of
 from auvtrack.campaign.tuning.seeds import seed_spread
 from auvtrack.config import check_conditions, load_config, read_toml
 
@@ -108,7 +109,7 @@ def test_trials_per_dimension_sets_the_budget_and_holdout_is_disjoint(tmp_path):
     b = res["budget"]
     assert (b["dimensions"], b["trials"], b["target"], b["per_dimension"]) == (3, 3, 3, 1.0)
     assert b["stopped"] == "budget" and res["status"] == "ok"
-    attrs = res["best_trial"].user_attrs  # the accumulator measures every constraint
+    attrs = record_of(res["best_trial"])  # the accumulator measures every constraint
     assert attrs["unmeasured"] == "" and 0 < attrs["command_peak_ratio"] < math.inf
     assert res["parts"]["tracking"] + res["parts"]["effort"] == pytest.approx(res["best_value"])
     # held out: fresh samples of the evaluation stream, none of them a training draw
@@ -172,9 +173,9 @@ def test_the_best_of_a_proposed_study_passes_auvtrack_check(tmp_path):
     cfg = load_config(tmp_path / "best.toml")
     assert all(r["passed"] for r in check_conditions(cfg))
     for t in res["study"].trials:
-        if t.state.name == "COMPLETE" and t.user_attrs["conditions_broken"]:
-            assert t.user_attrs["constraint_conditions"] > 0 and not t.user_attrs["feasible"]
-    assert res["best_trial"].user_attrs["feasible"]
+        if t.state.name == "COMPLETE" and record_of(t)["conditions_broken"]:
+            assert record_of(t)["constraint_conditions"] > 0 and not record_of(t)["feasible"]
+    assert record_of(res["best_trial"])["feasible"]
     # ESO gains against eq. (15) (beta1 beta2 > beta3): refused by the conditions
     text = read_toml(tmp_path / "best.toml")
     assert conditions_broken(text) == []

@@ -20,6 +20,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..campaign.tune import tune_all
+from ..campaign.tuning.record import record_of
 from ..campaign.tuning.settings import TuneSettings
 from ..plots import LABELS
 from .runs import CHANNELS, IAE_T0, PAPER_TABLE1
@@ -80,7 +81,7 @@ def tuned_table(
         name = LABELS.get(label, label)
         tuned = by.get((label, 0))
         if default is not None:
-            attrs = default.user_attrs
+            attrs = record_of(default)
             rows.append(
                 {
                     "method": name,

@@ -1,7 +1,7 @@
 """The hard constraints of a trial: what makes its options infeasible, whatever their cost.
 
 Each constraint is one number, feasible when <= 0 (Optuna's convention for a sampler's
-``constraints_func``, stored in the trial's user attribute ``"constraints"``), taken
+``constraints_func``, stored as ``"constraints"`` in the trial's record, :mod:`.record`), taken
 over the worst of the trial's training samples, since a gain that breaks the vehicle
 on one plant of the uncertainty is not a gain to fly:
 
@@ -33,6 +33,7 @@ from __future__ import annotations
 import math
 
 from ...config import check_conditions, parse_config
+from .record import record_of
 from .settings import TuneSettings
 
 __all__ = [
@@ -130,20 +131,22 @@ def _ratio(value, limit) -> float:
 
 
 def feasible(trial) -> bool:
-    """Whether a finished trial met every constraint (its ``constraints`` user attribute);
+    """Whether a finished trial met every constraint (``constraints`` of its record);
     a trial without the attribute (a study of an older auvtrack) counts as feasible."""
-    values = trial.user_attrs.get("constraints")
+    values = record_of(trial).get("constraints")
     return values is None or all(v <= 0 for v in values)
 
 
 def trial_cost_of(trial) -> float:
     """The scalar cost of a finished trial: its ``cost`` attribute (a Pareto study's trial
     has two objective values), else its value."""
-    cost = trial.user_attrs.get("cost")
+    cost = record_of(trial).get("cost")
     return float(cost if cost is not None else trial.value)
 
 
 def best_feasible(study):
     """The finished feasible trial of least cost, or None when no trial is feasible."""
-    done = [t for t in study.trials if t.state.name == "COMPLETE" and feasible(t)]
+    done = [
+        t for t in study.get_trials(deepcopy=False) if t.state.name == "COMPLETE" and feasible(t)
+    ]
     return min(done, key=lambda t: (trial_cost_of(t), t.number), default=None)

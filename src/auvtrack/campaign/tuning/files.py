@@ -14,6 +14,7 @@ from ..report import write_csv
 from ..spec import CampaignSpec
 from .constraints import best_feasible, feasible, trial_cost_of
 from .figures import history_figure, importance_figure, importances, pareto_figure
+from .record import record_of
 
 __all__ = ["best_config", "pareto_front", "write_study"]
 
@@ -60,23 +61,24 @@ def write_study(
         header = (
             f"# auvtrack tune: best feasible of {len(complete)} trials for {controller}, "
             f"cost {trial_cost_of(best):.6g} (trial {best.number}; tracking "
-            f"{best.user_attrs.get('tracking', math.nan):.6g}, effort "
-            f"{best.user_attrs.get('effort', math.nan):.6g})\n"
+            f"{record_of(best).get('tracking', math.nan):.6g}, effort "
+            f"{record_of(best).get('effort', math.nan):.6g})\n"
         )
         files.append(atomic_write(out / "best.toml", header + resolved_toml(cfg)))
     else:
         (out / "best.toml").unlink(missing_ok=True)
     rows = []
     for t in study.trials:
+        record = record_of(t)
         rows.append(
             {
                 "trial": t.number,
                 "state": t.state.name,
-                "cost": t.user_attrs.get("cost", t.value if len(study.directions) == 1 else None)
+                "cost": record.get("cost", t.value if len(study.directions) == 1 else None)
                 if t.state.name == "COMPLETE"
                 else math.nan,
                 **{f"param_{k}": v for k, v in t.params.items()},
-                **{k: v for k, v in t.user_attrs.items() if k != "constraints"},
+                **{k: v for k, v in record.items() if k != "constraints"},
             }
         )
     columns = list(dict.fromkeys(k for r in rows for k in r))  # a failed trial has fewer

@@ -19,6 +19,7 @@ from pathlib import Path
 from ..log import atomic_write
 from ..report import write_csv
 from ..runner import run_campaign
+from .record import record_of
 from .settings import objective_value, sample_costs
 
 __all__ = ["HOLDOUT_COLUMNS", "holdout_evaluation", "holdout_rows"]
@@ -42,9 +43,9 @@ def _mean(values) -> float:
 
 
 def holdout_rows(best_trial, rows: list[dict], settings, training_samples: int) -> list[dict]:
-    """The two rows of the table: the best trial's training numbers (its user attributes)
+    """The two rows of the table: the best trial's training numbers (its record)
     and the held-out campaign's ``rows``, each with its failures counted."""
-    a = best_trial.user_attrs
+    a = record_of(best_trial)
     ok = [r for r in rows if r["status"] == "ok"]
     fin = [r for r in ok if math.isfinite(r["iae_sum"])]
     return [

@@ -1,7 +1,7 @@
 """The optimiser: an Optuna TPE study of one controller's options on the training samples.
 
-Every trial carries its constraints (:mod:`.constraints`, user attribute
-``"constraints"``), which the sampler reads (``constraints_func``): an infeasible trial
+Every trial carries its constraints (:mod:`.constraints`, ``"constraints"`` of its
+record, :mod:`.record`), which the sampler reads (``constraints_func``): an infeasible trial
 is never the best, whatever its cost, and the study's ``best`` is its feasible trial of
 least cost (None, said by name, when none is feasible: no ``best.toml`` is written).
 The budget is ``trials`` finished trials, or ``trials_per_dimension`` x the number of
@@ -59,6 +59,7 @@ from ..spec import CampaignSpec, parse_campaign
 from .constraints import CONSTRAINT_NAMES, best_feasible, conditions_broken, feasible, trial_cost_of
 from .files import best_config, write_study
 from .holdout import holdout_evaluation
+from .record import record_of, set_record
 from .seeds import tune_seeds
 from .settings import TuneSettings, parse_tune
 from .space import defaults_in_space, search_space
@@ -456,13 +457,12 @@ def _run_study(
             broken = conditions_broken(best_config(spec, controller, kind, opts))
             rows = run_trial(eng, cases, train, controller, kind, opts)
         except ConfigError as exc:  # options the controller refuses: a failed point
-            trial.set_user_attr("error", str(exc))
+            set_record(trial, {"error": str(exc)})
             study.tell(trial, state=state.FAIL)
             return
         cost, attrs = trial_record(rows, settings, tau_max, len(broken))
         attrs["conditions_broken"] = ",".join(broken)
-        for key, value in attrs.items():
-            trial.set_user_attr(key, value)
+        set_record(trial, attrs)
         if by_trial:
             for key, value in zip(CONSTRAINT_NAMES, attrs["constraints"], strict=True):
                 trial.set_constraint(key, value)
@@ -533,8 +533,8 @@ def _run_study(
             best_value=trial_cost_of(best_trial),
             status="ok",
             parts={
-                "tracking": best_trial.user_attrs.get("tracking", math.nan),
-                "effort": best_trial.user_attrs.get("effort", math.nan),
+                "tracking": record_of(best_trial).get("tracking", math.nan),
+                "effort": record_of(best_trial).get("effort", math.nan),
             },
         )
     return out_res
@@ -542,7 +542,7 @@ def _run_study(
 
 def _constraints(trial) -> list[float]:
     """Optuna's ``constraints_func``: the values :func:`~.trial.trial_record` stored."""
-    return list(trial.user_attrs.get("constraints", ()))
+    return list(record_of(trial).get("constraints", ()))
 
 
 def _finite(v: float, settings: TuneSettings) -> float:
@@ -551,7 +551,7 @@ def _finite(v: float, settings: TuneSettings) -> float:
 
 def _stale(study) -> int:
     """Finished trials since the best feasible one (all of them when none is feasible)."""
-    done = [t for t in study.trials if t.state.name == "COMPLETE"]
+    done = [t for t in study.get_trials(deepcopy=False) if t.state.name == "COMPLETE"]
     best = best_feasible(study)
     return len(done) if best is None else sum(t.number > best.number for t in done)
 
@@ -561,7 +561,7 @@ def no_feasible_message(res: dict, controller: str) -> str:
     done = [t for t in res["study"].trials if t.state.name == "COMPLETE"]
     counts: dict[str, int] = {}
     for t in done:
-        for key, v in t.user_attrs.items():
+        for key, v in record_of(t).items():
             if key.startswith("constraint_") and v > 0:
                 counts[key[len("constraint_") :]] = counts.get(key[len("constraint_") :], 0) + 1
     said = ", ".join(f"{k} in {n}" for k, n in sorted(counts.items(), key=lambda kv: -kv[1]))

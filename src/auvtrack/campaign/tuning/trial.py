@@ -33,7 +33,7 @@ def run_trial(
 
 
 def trial_summary(rows: list[dict], settings: TuneSettings) -> tuple[float, dict]:
-    """(cost, user attributes) of a trial's rows: the cost, the runs not ok, the failed
+    """(cost, record) of a trial's rows: the cost, the runs not ok, the failed
     ones, the mean IAEs and energy over the runs that finished, and the cost's parts:
     ``tracking`` (the objective of the samples' IAE sums, eq. 48 from t0) and ``effort``
     (the objective of effort_weight x energy), over the finished runs."""
