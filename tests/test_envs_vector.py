@@ -129,6 +129,44 @@ def test_equality_with_sensor_noise_on_the_observation(noise):
     np.testing.assert_array_equal(noisy_step[4]["eta"], quiet_step[4]["eta"])
 
 
+@pytest.mark.parametrize("threads", [False, True])
+def test_sub_environments_with_a_measurement_equal_the_single_one(threads):
+    from auvtrack.measurement import ChannelGroup, Measurement
+    from auvtrack.sensors import SensorNoise
+
+    # every part of the model: rates, delays, noise (one Gauss-Markov), dropouts, an outage
+    mixed = Measurement(
+        pose=ChannelGroup(
+            rate=5.0,
+            delay=0.15,
+            noise_std=[0.1, 0.1, 0.01],
+            dropout_probability=0.3,
+            outages=[(1.0, 1.6)],
+        ),
+        velocity=ChannelGroup(
+            rate=10.0,
+            noise_std=[0.01, 0.01, 0.002],
+            correlation_time=0.3,
+            dropout_probability=0.1,
+        ),
+    )
+
+    kw = {
+        **SHORT,
+        "measurement": mixed,
+        "loop_profile": "realistic",
+        "sensor_noise": SensorNoise(start=0.5, stop=2.0),
+    }
+    vec = TrackingVectorEnv(3, threads=threads, **kw)
+    assert _run_side_by_side(vec, _singles(3, **kw), 21, 200, np.random.default_rng(5)) >= 6
+    # the episode seeds are the singles' (simulate replays an episode from them)
+    singles = _singles(3, **kw)
+    vec.reset(seed=21)
+    for i, env in enumerate(singles):
+        env.reset(seed=21 + i)
+        assert vec.episode_seeds[i] == env.episode_seed
+
+
 def test_same_step_autoreset_gives_final_obs_and_final_info():
     n = 3
     vec = TrackingVectorEnv(n, autoreset_mode="SameStep", **SHORT)

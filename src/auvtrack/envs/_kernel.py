@@ -5,9 +5,12 @@
 reward and termination with the same function, :func:`step_outcome`, written once in
 plain Python on floats: the single environment calls it as it is, the vector environment
 through numba (:func:`compiled_step`), so both do the same operations in the same order
-and agree to the bit. The observation is :func:`auvtrack.envs.observation.tracking_observation`
-written out per entry (:func:`_observe`), in its order of operations, on the true state
-plus the sensor noise that :meth:`auvtrack.Plant.measure` adds.
+and agree to the bit. The observation is the one compiled feature function,
+:func:`auvtrack.controllers.observation.observe` (which the single environment calls
+through ``tracking_observation`` and the ``mlp`` controller inside ``simulate``), of the
+measured state: the true one, or with a measurement model the states of the steps its
+samples show (a ring of the recent plant states per sub-environment, as the compiled loop
+of :mod:`auvtrack.sim.loop` keeps), plus the sample's noise, plus the Remark 6 noise.
 
 The plant of each sub-environment advances with the RK4 step of the plant kernel that
 :class:`~auvtrack.Plant` uses (:func:`auvtrack.sim.integrators.rk4_for`), after the
@@ -25,6 +28,7 @@ from numba import njit, prange
 
 from .. import _jit_cache  # noqa: F401 - numba's cache directory, before the first decorator
 from .._jit_copy import label, named_copy
+from ..controllers.observation import observe
 from ..sim.integrators import rk4_for
 
 __all__ = ["step_outcome", "compiled_step", "load_actions", "observe_all"]
@@ -94,33 +98,44 @@ def _wrap(a):
 
 
 @njit(cache=True, inline="always")
-def _f32(v):
-    """float32 of ``v``, 0 when not finite (``tracking_observation``'s nan_to_num)."""
-    f = np.float32(v)
-    return f if math.isfinite(f) else np.float32(0.0)
+def _keep(i, x, ring, ring_len, step):
+    """Sub-environment i's plant state (eta, nu) at plant ``step`` into its ring row
+    ``step % ring_len[i]`` (the compiled loop's ``ring[k % ring_len]``)."""
+    slot = step % ring_len[i]
+    for j in range(6):
+        ring[i, slot, j] = x[i, j]
 
 
 @njit(cache=True)
-def _observe(i, x, noise_row, tau, applied_idx, ref_row, h, kp, obs, info):
+def _observe(i, x, noise_row, sensed, ki, tau, applied_idx, ref_row, h, kp, scratch, obs, info):
     """Observation (12,) and info row of sub-environment ``i`` at its current state.
 
-    The observation is of the measured state, the true one plus ``noise_row`` (the sensor
-    noise of Remark 6 at this instant, zeros without); the info is of the true state:
-    t, eta (3), nu (3), eta_d (3), applied tau (3), position error, heading error
+    The observation is :func:`~auvtrack.controllers.observation.observe` of the measured
+    state (into the scratch rows ``scratch = (eta_m, nu_m, features)`` of sub-environment
+    i): the true state, or, when ``sensed = (measured, meas_src, meas_noise, ring,
+    ring_len)`` has ``measured``, the ring's states of the source steps of action ``ki``
+    plus their noise, summed as the compiled loop sums them; then ``noise_row`` (the
+    sensor noise of Remark 6 at this instant, zeros without). The info is of the true
+    state: t, eta (3), nu (3), eta_d (3), applied tau (3), position error, heading error
     (:data:`auvtrack.envs.vector.INFO_FIELDS`).
     """
-    psi = x[i, 2] + noise_row[2]
-    c, s = math.cos(psi), math.sin(psi)
-    ex, ey = x[i, 0] + noise_row[0] - ref_row[0], x[i, 1] + noise_row[1] - ref_row[1]
-    u, v, r = x[i, 3] + noise_row[3], x[i, 4] + noise_row[4], x[i, 5] + noise_row[5]
-    nd0 = c * ref_row[3] + s * ref_row[4]
-    nd1 = -s * ref_row[3] + c * ref_row[4]
-    nd2 = ref_row[5]
+    measured, meas_src, meas_noise, ring, ring_len = sensed
+    eta_m, nu_m, feat = scratch
+    e, n, f = eta_m[i], nu_m[i], feat[i]
+    if measured:
+        sp = meas_src[i, ki, 0] % ring_len[i]
+        sv = meas_src[i, ki, 1] % ring_len[i]
+        for j in range(3):
+            e[j] = ring[i, sp, j] + meas_noise[i, ki, j] + noise_row[j]
+            n[j] = ring[i, sv, 3 + j] + meas_noise[i, ki, 3 + j] + noise_row[3 + j]
+    else:
+        for j in range(3):
+            e[j] = x[i, j] + noise_row[j]
+            n[j] = x[i, 3 + j] + noise_row[3 + j]
+    observe(e, n, ref_row, f)
     o = obs[i]
-    o[0], o[1], o[2] = _f32(c * ex + s * ey), _f32(-s * ex + c * ey), _f32(_wrap(psi - ref_row[2]))
-    o[3], o[4], o[5] = _f32(u - nd0), _f32(v - nd1), _f32(r - nd2)
-    o[6], o[7], o[8] = _f32(u), _f32(v), _f32(r)
-    o[9], o[10], o[11] = _f32(nd0), _f32(nd1), _f32(nd2)
+    for j in range(f.shape[0]):
+        o[j] = f[j]  # a float32 value already (observe rounds): the cast is exact
     row = info[i]
     row[0] = kp * h
     for j in range(6):
@@ -135,13 +150,14 @@ def _observe(i, x, noise_row, tau, applied_idx, ref_row, h, kp, obs, info):
 
 
 @njit(cache=True)
-def observe_all(mask, x, noise, noisy, tau, applied_idx, ref, k, kp, h, obs, info):
+def observe_all(mask, x, noise, noisy, sensed, tau, applied_idx, ref, k, kp, h, scratch, obs, info):
     """:func:`_observe` for every sub-environment where ``mask`` is set (after a reset);
     ``noise[i, k]`` is sub-environment i's sensor noise at its step k when ``noisy``."""
     for i in range(x.shape[0]):
         if mask[i]:
-            row = noise[i, k[i]] if noisy else noise[i, 0]
-            _observe(i, x, row, tau, applied_idx, ref[k[i]], h, kp[i], obs, info)
+            ki = k[i]
+            row = noise[i, ki] if noisy else noise[i, 0]
+            _observe(i, x, row, sensed, ki, tau, applied_idx, ref[ki], h, kp[i], scratch, obs, info)
 
 
 def rk4(pp, w, t, h, x, tau):  # pragma: no cover - placeholder, rebound per copy
@@ -159,6 +175,7 @@ def _step_template(
     varying,
     noise,
     noisy,
+    sensed,
     x,
     tau,
     kp,
@@ -172,6 +189,7 @@ def _step_template(
     bounded,
     termination_penalty,
     max_position_error,
+    scratch,
     obs,
     reward,
     terminated,
@@ -188,9 +206,11 @@ def _step_template(
     ``varying``, else the one row ``w[i, 0]``), then the reward and the episode's end (of
     the true state). One being reset gets reward 0, neither flag, and the observation of its
     new start. The observation adds the sensor noise ``noise[i, k]`` of step k when
-    ``noisy``.
+    ``noisy``; with a measurement model (``sensed``, see :func:`_observe`) each plant step's
+    state goes into the sub-environment's ring, as in the compiled loop.
     """
     n = x.shape[0]
+    measured, ring, ring_len = sensed[0], sensed[3], sensed[4]
     ended = 0
     for i in prange(n):
         ki = k[i]
@@ -208,11 +228,15 @@ def _step_template(
             r0 = k0 - w0[i]
             for j in range(substeps):
                 rk4(pp[i], w[i, r0 + j] if varying else w[i, 0], (k0 + j) * h, h, x[i], tau[i])
+                if measured:
+                    _keep(i, x, ring, ring_len, k0 + j + 1)
             kp[i] = k0 + substeps
             ki += 1
             k[i] = ki
         noise_row = noise[i, ki] if noisy else noise[i, 0]
-        _observe(i, x, noise_row, tau, applied_idx, ref[ki], h, kp[i], obs, info)
+        _observe(
+            i, x, noise_row, sensed, ki, tau, applied_idx, ref[ki], h, kp[i], scratch, obs, info
+        )
         if not active:
             reward[i] = 0.0
             terminated[i] = False

@@ -18,12 +18,14 @@ except ImportError as exc:  # pragma: no cover - exercised only without the extr
 
 from .._validation import ConfigError, array, scalar, steps, vector
 from ..environment import Environment, OceanCurrent
+from ..measurement import Measurement, Schedule
 from ..references import Reference, SineReference
 from ..sensors import SensorNoise
 from ..sim.plant import PAPER_INITIAL_POSITION, Plant
 from ..vehicles import Vehicle, paper_auv
 from ._domain import EpisodeDraw, draw_of
 from ._kernel import step_outcome
+from ._measured import episode_schedule, loop_settings, sensor_rows, with_actuators
 from .observation import OBS_NAMES, _wrap, tracking_features, tracking_observation  # noqa: F401
 
 if TYPE_CHECKING:
@@ -52,9 +54,10 @@ class TrackingEnv(gym.Env):
 
     Observation / State
     -------------------
-    ``Box(-inf, inf, (12,), float32)``, from the measured eta, nu (plus
-    ``sensor_noise`` if set) and the reference at the current time, all in the
-    body frame of the vehicle, R = R(psi) of eq. (1):
+    ``Box(-inf, inf, (12,), float32)``, from the measured eta, nu and the
+    reference at the current time, all in the body frame of the vehicle,
+    R = R(psi) of eq. (1) (:func:`auvtrack.controllers.observation.observe`, the
+    function the ``mlp`` controller calls in :func:`auvtrack.simulate`):
 
     ====  =========  ====================================================  ========
     idx   name       meaning                                               unit
@@ -71,6 +74,15 @@ class TrackingEnv(gym.Env):
     inertial one) because the action acts there: a PD policy needs nothing
     else. The full state is in ``info`` and in :attr:`plant`.
 
+    Measured is what a controller sees in :func:`auvtrack.simulate` at that
+    sample: the true state without a ``measurement`` model, else per channel
+    group (pose, velocity) the latest sample available and not lost (each
+    group's rate, delay, noise, dropouts and outages,
+    :mod:`auvtrack.measurement`), held between samples; then the
+    ``sensor_noise`` of Remark 6 on top. The measurement's noise and dropouts
+    are drawn from the episode's seed (:attr:`episode_seed`) exactly as
+    ``simulate`` draws them from a scenario's ``seed``.
+
     Action (inputs)
     ---------------
     ``Box(-1, 1, (3,), float32)``: normalised force a. The commanded input is
@@ -83,7 +95,8 @@ class TrackingEnv(gym.Env):
 
     Reward
     ------
-    After each step, from the true (noise-free) state at the new time, with the
+    After each step, from the true state at the new time (not the measured one:
+    no noise, delay or dropout), with the
     tracking cost::
 
         c = position_weight * (ex_b^2 + ey_b^2) + heading_weight * epsi^2
@@ -118,6 +131,13 @@ class TrackingEnv(gym.Env):
     (default [2 m, 2 m, pi/8]) drawn from the env's seeded ``np_random`` is
     added to eta(0). ``reset(options={"initial_position": ..., "initial_velocity":
     ...})`` overrides them for one episode.
+
+    Each reset also draws the episode's seed from ``np_random``, kept as
+    :attr:`episode_seed`: it seeds the episode's measurement (noise, dropouts),
+    Remark 6 noise and random plant inputs (current, waves). A
+    :class:`~auvtrack.Scenario` with that ``seed`` (and the episode's start and
+    plant) draws the same measurement and plant inputs in :func:`auvtrack.simulate`
+    (``tests/test_envs_measurement.py``).
 
     Plant
     -----
@@ -158,6 +178,16 @@ class TrackingEnv(gym.Env):
         Limits of eq. (2) and the action scale [N, N, N m]; default the vehicle's.
     sensor_noise : SensorNoise or bool, optional
         Noise on the observation (True: Remark 6, 50 < t < 55 s); default None.
+    measurement : Measurement or dict, optional
+        What the policy measures (:class:`auvtrack.measurement.Measurement`, or a dict
+        of its ``pose`` and ``velocity`` groups, the config's ``[measurement.pose]``,
+        ``[measurement.velocity]``); default None, the true state.
+    loop_profile : {"ideal", "realistic"}
+        The config's ``[loop] profile``: ``"realistic"`` fills ``measurement`` when it
+        is None and the actuator dynamics of an environment (the nominal one and each
+        drawn one) that has none, with the cited values of
+        :mod:`auvtrack.measurement.profile`; its 20 Hz controller is the default
+        ``control_period``. Default "ideal".
     current : OceanCurrent, optional
         Ocean current; default None (calm water).
     environment : Environment, optional
@@ -198,6 +228,8 @@ class TrackingEnv(gym.Env):
         sensor_noise: SensorNoise | bool | None = None,
         current: OceanCurrent | None = None,
         environment: Environment | None = None,
+        measurement: Measurement | dict | None = None,
+        loop_profile: str = "ideal",
         domain=None,
         sample_offset: int = 0,
         sample_stride: int = 1,
@@ -231,8 +263,16 @@ class TrackingEnv(gym.Env):
         ):
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
                 raise ConfigError(f"{name}: expected an integer >= {low}, got {value!r}")
+        vehicle = vehicle if vehicle is not None else paper_auv()
+        if not isinstance(vehicle, Vehicle):
+            raise ConfigError(f"vehicle: expected a Vehicle, got {type(vehicle).__name__}")
+        self.measurement, self._profile_actuators = loop_settings(
+            measurement, loop_profile, vehicle, environment
+        )
+        self.loop_profile = loop_profile
+        environment = with_actuators(environment, self._profile_actuators)
         self.plant = Plant(
-            vehicle if vehicle is not None else paper_auv(),
+            vehicle,
             time_step=time_step,
             initial_position=initial_position,
             initial_velocity=initial_velocity,
@@ -257,6 +297,8 @@ class TrackingEnv(gym.Env):
             step_name="control_period",
             max_steps=MAX_EPISODE_STEPS,
         )
+        if self.measurement is not None:
+            self.measurement.check(self.duration, self.plant.time_step)
         self.randomize_start = randomize_start
         self.start_offset = vector("start_offset", start_offset, 3, nonnegative=True)
         self.max_position_error = scalar("max_position_error", max_position_error, positive=True)
@@ -281,6 +323,8 @@ class TrackingEnv(gym.Env):
         self.action_space = spaces.Box(-1.0, 1.0, shape=(3,), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(12,), dtype=np.float32)
         self._k = 0
+        self.episode_seed: int | None = None
+        self._sched: Schedule | None = None
         self._path: list[tuple[float, float]] = []
         self._fig: Figure | None = None  # the rgb_array canvas, made on the first render
 
@@ -290,8 +334,56 @@ class TrackingEnv(gym.Env):
         return tracking_features(eta, nu, self._ref[self._k])
 
     def _observation(self) -> np.ndarray:
-        eta_m, nu_m = self.plant.measure()
+        if self._sched is None:
+            eta_m, nu_m = self.plant.measure()
+        else:
+            # the compiled loop's sum: (state of the source step + its sample's noise)
+            # + the Remark 6 noise (zeros without), in that order
+            c = self._k
+            sp, sv = self._sched.src[c]
+            noise = self._sensor_rows[c] if self._sensor_rows is not None else np.zeros(6)
+            eta_m = (self._seen[int(sp)][0:3] + self._sched.noise[c, 0:3]) + noise[0:3]
+            nu_m = (self._seen[int(sv)][3:6] + self._sched.noise[c, 3:6]) + noise[3:6]
         return tracking_observation(eta_m, nu_m, self._ref[self._k])
+
+    def _start_measurement(self, seed: int) -> None:
+        """The episode's measurement schedule (and Remark 6 rows) from its ``seed``, and the
+        states kept for it: the plant steps its samples show (:mod:`._measured`)."""
+        if self.measurement is None:
+            self._sched = None
+            return
+        self._sched = episode_schedule(
+            self.measurement, self.n_steps, self._substeps, self.plant.time_step, seed
+        )
+        self._needed = np.unique(self._sched.src)
+        sn = self.plant.sensor_noise
+        self._sensor_rows = (
+            None
+            if sn is None
+            else sensor_rows(sn, seed, self.n_steps + 1, self._substeps, self.plant.time_step)
+        )
+        self._seen = {0: self.plant.state[0:6]}
+
+    def _advance(self, tau_cmd) -> None:
+        """One control period with ``tau_cmd`` held; with a measurement model, stopped at
+        each plant step a sample shows to keep its state (the same RK4 steps: a period
+        split in parts integrates bit for bit as in one)."""
+        if self._sched is None:
+            self.plant.step(tau_cmd, self.control_period)
+            return
+        h = self.plant.time_step
+        start = self._k * self._substeps
+        end = start + self._substeps
+        needed = self._needed
+        lo = int(np.searchsorted(needed, start, side="right"))
+        hi = int(np.searchsorted(needed, end, side="left"))
+        at = start
+        for s in needed[lo:hi].tolist():
+            self.plant.step(tau_cmd, (s - at) * h)
+            self._seen[s] = self.plant.state[0:6]
+            at = s
+        self.plant.step(tau_cmd, (end - at) * h)
+        self._seen[end] = self.plant.state[0:6]
 
     def _info(self) -> dict:
         eta = self.plant.eta
@@ -321,7 +413,11 @@ class TrackingEnv(gym.Env):
         return EpisodeDraw(
             vehicle=base.vehicle if draw.vehicle is None else draw.vehicle,
             current=base.current if draw.current is None else draw.current,
-            environment=base.environment if draw.environment is None else draw.environment,
+            environment=(
+                base.environment
+                if draw.environment is None
+                else with_actuators(draw.environment, self._profile_actuators)
+            ),
             initial_position=(
                 base.initial_position
                 if draw.initial_position is None
@@ -379,7 +475,9 @@ class TrackingEnv(gym.Env):
             self.np_random, given, self.plant.initial_position, self.plant.initial_velocity
         )
         self.plant.reset(eta0, nu0, seed=noise_seed)
+        self.episode_seed = noise_seed
         self._k = 0
+        self._start_measurement(noise_seed)
         self._done = False
         self._path = [(float(eta0[0]), float(eta0[1]))]
         return self._observation(), self._info()
@@ -395,7 +493,7 @@ class TrackingEnv(gym.Env):
                 f"action: entries must lie within +-{ACTION_LIMIT:g} (the action "
                 f"space is [-1, 1]; larger entries saturate), got {a.tolist()}"
             )
-        self.plant.step(a * self.tau_max, self.control_period)
+        self._advance(a * self.tau_max)
         self._k += 1
         eta, nu = self.plant.eta, self.plant.nu
         self._path.append((float(eta[0]), float(eta[1])))

@@ -21,6 +21,7 @@ from ..environment import plant_model
 from ..sim.prepare import plant_bundle
 from ._domain import EpisodeDraw, draw_of
 from ._kernel import compiled_step, load_actions, observe_all
+from ._measured import episode_schedule, sensor_rows
 from .tracking import ACTION_LIMIT, TrackingEnv, start_options
 
 __all__ = ["TrackingVectorEnv", "INFO_FIELDS"]
@@ -40,7 +41,8 @@ _INFO_SLICES = tuple(
     for name in INFO_FIELDS.names()
 )
 MAX_NOISE_BYTES = 2**30
-"""Most memory for the sensor-noise rows of all sub-environments' episodes [bytes]."""
+"""Most memory for the sensor-noise and measurement rows of all sub-environments'
+episodes [bytes]."""
 INPUT_CHUNK = 256
 """Action periods of exogenous input rows (current noise, waves) drawn at a time."""
 _AUTORESET = (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP)
@@ -54,8 +56,11 @@ class TrackingVectorEnv(gym.vector.VectorEnv):
     the same observations, rewards, terminations and truncations bit for bit for the
     same actions (``tests/test_envs_vector.py``): the reward is the same function
     (:mod:`auvtrack.envs._kernel`), the plant the same RK4 step of the same plant kernel
-    after the saturation of eq. (2). Only stepping is compiled; a reset (rare: once an
-    episode) draws its start in Python from the sub-environment's own ``np_random``.
+    after the saturation of eq. (2), the observation the same compiled function of the
+    same measured state (with a ``measurement`` model: the same schedule, drawn from the
+    same episode seed, :attr:`episode_seeds`). Only stepping is compiled; a reset (rare:
+    once an episode) draws its start and its measurement schedule in Python from the
+    sub-environment's own ``np_random``.
 
     Parameters
     ----------
@@ -76,7 +81,8 @@ class TrackingVectorEnv(gym.vector.VectorEnv):
         average 5.6); on idle cores they split the vehicles between them.
     **kwargs
         The options of :class:`TrackingEnv` (control period, time step, duration, reward,
-        sensor noise, current, environment, ``domain``, ...), for every sub-environment;
+        sensor noise, ``measurement``, ``loop_profile``, current, environment, ``domain``,
+        ...), for every sub-environment;
         not ``render_mode``, nor the sample offset and stride (the vector environment
         sets them).
 
@@ -173,18 +179,33 @@ class TrackingVectorEnv(gym.vector.VectorEnv):
         self._k = np.zeros(n, dtype=np.int64)
         self._episode = np.zeros(n, dtype=np.int64)
         self._rngs: list[np.random.Generator | None] = [None] * n
+        self._seeds = np.zeros(n, dtype=np.int64)
         # the sensor noise of every control instant of an episode, drawn at its reset
         self._sensor_noise = base.plant.sensor_noise
         self._noisy = self._sensor_noise is not None
         noise_rows = self.n_steps + 1 if self._noisy else 1
-        if n * noise_rows * 6 * 8 > MAX_NOISE_BYTES:
+        # the measurement schedule of every control instant (source steps and their noise)
+        self._measurement = base.measurement
+        measured = self._measurement is not None
+        meas_rows = self.n_steps + 1 if measured else 1
+        need = n * (noise_rows * 48 + (meas_rows * 64 if measured else 0))
+        if need > MAX_NOISE_BYTES:
             raise ConfigError(
-                f"sensor_noise: {n} episodes of {self.n_steps} steps need "
-                f"{n * noise_rows * 48 / 1e9:.1f} GB of noise rows; shorten the duration"
+                f"sensor_noise, measurement: {n} episodes of {self.n_steps} steps need "
+                f"{need / 1e9:.1f} GB of noise and measurement rows; shorten the duration"
             )
         self._noise = np.zeros((n, noise_rows, 6))
+        self._measured = measured
+        self._meas_src = np.zeros((n, meas_rows, 2), dtype=np.int64)
+        self._meas_noise = np.zeros((n, meas_rows, 6))
+        # the recent plant states of each sub-environment (ring_len[i] rows of its own,
+        # grown when an episode's schedule needs more), as the compiled loop's ring
+        self._ring = np.zeros((n, 1, 6))
+        self._ring_len = np.ones(n, dtype=np.int64)
         self._ref = base._ref
         self._obs = np.zeros((n, 12), dtype=np.float32)
+        # per sub-environment: the measured eta, nu and their features (float64)
+        self._scratch = (np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 12)))
         self._info = np.zeros((n, INFO_FIELDS.end))
         self._rewards = np.zeros(n)
         self._terminations = np.zeros(n, dtype=np.bool_)
@@ -219,6 +240,7 @@ class TrackingVectorEnv(gym.vector.VectorEnv):
             model = self._model_for(parts)
             eta_start, nu_start = parts.initial_position, parts.initial_velocity
         eta0, nu0, seed = base.episode_start(rng, given, eta_start, nu_start)
+        self._seeds[i] = seed
         bundle, stream = plant_bundle(model, eta0, nu0, 0, seed)
         self._pp[i] = bundle.pp
         self._x[i] = bundle.xp
@@ -231,11 +253,20 @@ class TrackingVectorEnv(gym.vector.VectorEnv):
         if self._sensor_noise is not None:
             # Plant.reset's noise source: a generator of the episode's seed, read at every
             # control instant t = k * substeps * h in time order, as TrackingEnv measures
-            noise = self._sensor_noise.stream(np.random.default_rng(seed))
-            step = self._substeps
-            rows = self._noise[i]
-            for k in range(rows.shape[0]):
-                rows[k] = noise.at((k * step) * self._h)
+            self._noise[i] = sensor_rows(
+                self._sensor_noise, seed, self._noise.shape[1], self._substeps, self._h
+            )
+        if self._measured:
+            sched = episode_schedule(self._measurement, self.n_steps, self._substeps, self._h, seed)
+            self._meas_src[i] = sched.src
+            self._meas_noise[i] = sched.noise
+            if sched.ring_len > self._ring.shape[1]:
+                # the others keep their rows: each reads slot step % its own ring_len
+                ring = np.zeros((self.num_envs, sched.ring_len, 6))
+                ring[:, : self._ring.shape[1]] = self._ring
+                self._ring = ring
+            self._ring_len[i] = sched.ring_len
+            self._ring[i, 0] = self._x[i, 0:6]  # step 0, the ring's slot 0 % ring_len
 
     def _model_for(self, parts: EpisodeDraw):
         """The plant model of a drawn episode; ConfigError unless it shares the kernel."""
@@ -269,15 +300,21 @@ class TrackingVectorEnv(gym.vector.VectorEnv):
             self._x,
             self._noise,
             self._noisy,
+            self._sensed(),
             self._tau,
             self._applied_idx,
             self._ref,
             self._k,
             self._kp,
             self._h,
+            self._scratch,
             self._obs,
             self._info,
         )
+
+    def _sensed(self) -> tuple:
+        """The measurement arguments of the compiled step (:func:`._kernel._observe`)."""
+        return (self._measured, self._meas_src, self._meas_noise, self._ring, self._ring_len)
 
     def _info_dict(self, rows: np.ndarray) -> dict:
         """The info of the rows (n, INFO_FIELDS.end): a key per field, with its mask.
@@ -361,6 +398,7 @@ class TrackingVectorEnv(gym.vector.VectorEnv):
             self._varying,
             self._noise,
             self._noisy,
+            self._sensed(),
             self._x,
             self._tau,
             self._kp,
@@ -374,6 +412,7 @@ class TrackingVectorEnv(gym.vector.VectorEnv):
             self._bounded,
             self._penalty,
             self._base.max_position_error,
+            self._scratch,
             self._obs,
             self._rewards,
             self._terminations,
@@ -403,6 +442,12 @@ class TrackingVectorEnv(gym.vector.VectorEnv):
             self._truncations.copy(),
             info,
         )
+
+    @property
+    def episode_seeds(self) -> np.ndarray:
+        """(N,) the seed of each sub-environment's current episode (its measurement, Remark
+        6 noise and plant inputs), as :attr:`TrackingEnv.episode_seed`."""
+        return self._seeds.copy()
 
     def render(self):
         return None
