@@ -1,11 +1,13 @@
 """Environment steps per second of the vector environment against N, beside the single one.
 
 Run by hand (not in CI): ``python benchmarks/bench_vector_env.py [--sizes 1 16 64 256]
-[--seconds 2] [--substeps 10] [--threads]``.
+[--seconds 2] [--substeps 10] [--threads] [--loop-profile realistic]``.
 
 Random actions in [-1, 1], ``substeps`` RK4 plant steps per action (default 10: a 0.05 s
 control period over a 5 ms step), the paper's AUV and reference, episodes of 90 s with
-random starts (so resets happen as in training). For each N the vector environment's
+random starts (so resets happen as in training); ``--loop-profile realistic`` adds the
+realistic loop (the measurement model: 5 Hz pose 0.15 s late, 5 Hz velocity, their noise;
+the thrusters' lag). For each N the vector environment's
 env steps/s (N per call) and plant steps/s, and the ratio to the single
 :class:`~auvtrack.envs.TrackingEnv` stepped in the same process with the same options;
 both in wall time over about ``seconds`` per case (the machine's load is printed, as
@@ -41,6 +43,9 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=2.0, help="timing per case [s]")
     ap.add_argument("--substeps", type=int, default=10, help="RK4 steps per action")
     ap.add_argument("--threads", action="store_true", help="numba's threads over vehicles")
+    ap.add_argument(
+        "--loop-profile", default="ideal", choices=("ideal", "realistic"), help="the loop"
+    )
     args = ap.parse_args()
 
     from auvtrack.envs import TrackingEnv, TrackingVectorEnv
@@ -51,6 +56,8 @@ def main() -> None:
         "time_step": period / args.substeps,
         "randomize_start": True,
     }
+    if args.loop_profile != "ideal":  # absent for ideal: the script runs on older versions
+        options["loop_profile"] = args.loop_profile
     rng = np.random.default_rng(0)
 
     single = TrackingEnv(**options)
@@ -72,7 +79,8 @@ def main() -> None:
         f"auvtrack/Tracking-v0, random actions, {args.substeps} RK4 substeps per action "
         f"({period:g} s period), {os.cpu_count()} cores, load average "
         f"{load[0]:.2f} {load[1]:.2f} {load[2]:.2f}, "
-        f"{'threads (prange)' if args.threads else 'serial compiled loop'}"
+        f"{'threads (prange)' if args.threads else 'serial compiled loop'}, "
+        f"{args.loop_profile} loop"
     )
     print(f"  {'env':22s} {'env steps/s':>12s} {'plant steps/s':>14s} {'x single':>9s}")
     print(

@@ -111,17 +111,16 @@ def _observe(i, x, noise_row, sensed, ki, tau, applied_idx, ref_row, h, kp, scra
     """Observation (12,) and info row of sub-environment ``i`` at its current state.
 
     The observation is :func:`~auvtrack.controllers.observation.observe` of the measured
-    state (into the scratch rows ``scratch = (eta_m, nu_m, features)`` of sub-environment
-    i): the true state, or, when ``sensed = (measured, meas_src, meas_noise, ring,
-    ring_len)`` has ``measured``, the ring's states of the source steps of action ``ki``
-    plus their noise, summed as the compiled loop sums them; then ``noise_row`` (the
-    sensor noise of Remark 6 at this instant, zeros without). The info is of the true
-    state: t, eta (3), nu (3), eta_d (3), applied tau (3), position error, heading error
-    (:data:`auvtrack.envs.vector.INFO_FIELDS`).
+    state (into sub-environment i's scratch row ``scratch[i]`` (18,): eta_m, nu_m, then the
+    12 features in float64): the true state, or, when ``sensed = (measured, meas_src,
+    meas_noise, ring, ring_len)`` has ``measured``, the ring's states of the source steps
+    of action ``ki`` plus their noise, summed as the compiled loop sums them; then
+    ``noise_row`` (the sensor noise of Remark 6 at this instant, zeros without). The info
+    is of the true state: t, eta (3), nu (3), eta_d (3), applied tau (3), position error,
+    heading error (:data:`auvtrack.envs.vector.INFO_FIELDS`).
     """
     measured, meas_src, meas_noise, ring, ring_len = sensed
-    eta_m, nu_m, feat = scratch
-    e, n, f = eta_m[i], nu_m[i], feat[i]
+    e, n, f = scratch[i, 0:3], scratch[i, 3:6], scratch[i, 6:18]
     if measured:
         sp = meas_src[i, ki, 0] % ring_len[i]
         sv = meas_src[i, ki, 1] % ring_len[i]

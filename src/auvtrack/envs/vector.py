@@ -202,10 +202,11 @@ class TrackingVectorEnv(gym.vector.VectorEnv):
         # grown when an episode's schedule needs more), as the compiled loop's ring
         self._ring = np.zeros((n, 1, 6))
         self._ring_len = np.ones(n, dtype=np.int64)
+        self._sensed = self._sensed_args()
         self._ref = base._ref
         self._obs = np.zeros((n, 12), dtype=np.float32)
-        # per sub-environment: the measured eta, nu and their features (float64)
-        self._scratch = (np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 12)))
+        # per sub-environment: the measured eta, nu and their 12 features (float64)
+        self._scratch = np.zeros((n, 18))
         self._info = np.zeros((n, INFO_FIELDS.end))
         self._rewards = np.zeros(n)
         self._terminations = np.zeros(n, dtype=np.bool_)
@@ -265,6 +266,7 @@ class TrackingVectorEnv(gym.vector.VectorEnv):
                 ring = np.zeros((self.num_envs, sched.ring_len, 6))
                 ring[:, : self._ring.shape[1]] = self._ring
                 self._ring = ring
+                self._sensed = self._sensed_args()
             self._ring_len[i] = sched.ring_len
             self._ring[i, 0] = self._x[i, 0:6]  # step 0, the ring's slot 0 % ring_len
 
@@ -300,7 +302,7 @@ class TrackingVectorEnv(gym.vector.VectorEnv):
             self._x,
             self._noise,
             self._noisy,
-            self._sensed(),
+            self._sensed,
             self._tau,
             self._applied_idx,
             self._ref,
@@ -312,8 +314,9 @@ class TrackingVectorEnv(gym.vector.VectorEnv):
             self._info,
         )
 
-    def _sensed(self) -> tuple:
-        """The measurement arguments of the compiled step (:func:`._kernel._observe`)."""
+    def _sensed_args(self) -> tuple:
+        """The measurement arguments of the compiled step (:func:`._kernel._observe`), made
+        again when the ring grows."""
         return (self._measured, self._meas_src, self._meas_noise, self._ring, self._ring_len)
 
     def _info_dict(self, rows: np.ndarray) -> dict:
@@ -398,7 +401,7 @@ class TrackingVectorEnv(gym.vector.VectorEnv):
             self._varying,
             self._noise,
             self._noisy,
-            self._sensed(),
+            self._sensed,
             self._x,
             self._tau,
             self._kp,
