@@ -14,23 +14,29 @@ from auvtrack.controllers.mlp import MLPController, policy_action  # noqa: E402
 from auvtrack.controllers.policy import PolicyController, pd_policy  # noqa: E402
 from auvtrack.environment import Environment  # noqa: E402
 from auvtrack.envs import TrackingEnv, TrackingVectorEnv  # noqa: E402
-from auvtrack.measurement import ChannelGroup, Measurement, loop_profile  # noqa: E402
+from auvtrack.measurement import (  # noqa: E402
+    ChannelGroup,
+    Measurement,
+    loop_profile,
+    schedule,
+)
 from auvtrack.scenarios import paper  # noqa: E402
 from auvtrack.vehicles import paper_auv  # noqa: E402
 
 POLICY = Path(__file__).resolve().parents[1] / "examples" / "policies" / "ppo_tracking.npz"
-# every part of the model at once: rates, delays, noise, a Gauss-Markov noise, dropouts,
+# every part of the model at once: rates whose samples fall inside a control period (7 Hz
+# and 13 Hz against 20 Hz), delays, noise, a Gauss-Markov noise, dropouts,
 # an outage (its hold makes the ring longer than the delay's)
 MIXED = Measurement(
     pose=ChannelGroup(
-        rate=5.0,
+        rate=7.0,
         delay=0.15,
         noise_std=[0.1, 0.1, 0.01],
         dropout_probability=0.3,
         outages=[(1.0, 1.6)],
     ),
     velocity=ChannelGroup(
-        rate=10.0, noise_std=[0.01, 0.01, 0.002], correlation_time=0.3, dropout_probability=0.1
+        rate=13.0, noise_std=[0.01, 0.01, 0.002], correlation_time=0.3, dropout_probability=0.1
     ),
 )
 
@@ -75,6 +81,9 @@ def test_an_mlp_policy_in_the_env_and_in_simulate_has_the_same_trajectory(measur
     res = auvtrack.simulate(_episode_scenario(env, ctrl, start))
     assert res.status == "ok"
     every = round(env.control_period / env.plant.time_step)
+    sched = schedule(env.measurement, env.n_steps * every, env.plant.time_step, every, 0)
+    # some samples show a plant step inside a control period (the env keeps its state)
+    assert np.any(sched.src % every != 0) == (measurement is not None)
     np.testing.assert_array_equal(np.array(etas), res.eta[::every])
     np.testing.assert_array_equal(np.array(nus), res.nu[::every])
     # the measurement acts: the same policy with the true state moves otherwise

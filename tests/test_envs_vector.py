@@ -134,17 +134,18 @@ def test_sub_environments_with_a_measurement_equal_the_single_one(threads):
     from auvtrack.measurement import ChannelGroup, Measurement
     from auvtrack.sensors import SensorNoise
 
-    # every part of the model: rates, delays, noise (one Gauss-Markov), dropouts, an outage
+    # every part of the model: rates sampling inside a control period (7 and 13 Hz against
+    # 20), delays, noise (one Gauss-Markov), dropouts, an outage
     mixed = Measurement(
         pose=ChannelGroup(
-            rate=5.0,
+            rate=7.0,
             delay=0.15,
             noise_std=[0.1, 0.1, 0.01],
             dropout_probability=0.3,
             outages=[(1.0, 1.6)],
         ),
         velocity=ChannelGroup(
-            rate=10.0,
+            rate=13.0,
             noise_std=[0.01, 0.01, 0.002],
             correlation_time=0.3,
             dropout_probability=0.1,
@@ -167,11 +168,13 @@ def test_sub_environments_with_a_measurement_equal_the_single_one(threads):
         assert vec.episode_seeds[i] == env.episode_seed
 
 
-def test_same_step_autoreset_gives_final_obs_and_final_info():
+@pytest.mark.parametrize("loop", ["ideal", "realistic"])
+def test_same_step_autoreset_gives_final_obs_and_final_info(loop):
     n = 3
-    vec = TrackingVectorEnv(n, autoreset_mode="SameStep", **SHORT)
+    kw = {**SHORT, "loop_profile": loop}
+    vec = TrackingVectorEnv(n, autoreset_mode="SameStep", **kw)
     assert vec.metadata["autoreset_mode"] == gym.vector.AutoresetMode.SAME_STEP
-    singles = _singles(n, **SHORT)
+    singles = _singles(n, **kw)
     obs, _ = vec.reset(seed=5)
     for i, env in enumerate(singles):
         assert np.array_equal(obs[i], env.reset(seed=5 + i)[0])
