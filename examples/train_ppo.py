@@ -14,7 +14,9 @@ and one vehicle with it 64.1 (docs/rl.md). Each episode's plant and start are dr
 damping, initial heading -45..0 deg) with the campaign's seeding on its TRAINING stream
 (:func:`auvtrack.campaign.domain.training_domain`), so the policy never trains on the
 samples ``auvtrack campaign`` evaluates it on; ``--campaign ""`` trains on the nominal
-plant. Random start offsets on top (``randomize_start``).
+plant. Random start offsets on top (``randomize_start``). ``--loop-profile realistic`` trains
+and evaluates on the realistic loop (the policy sees the measured pose and velocity, its
+thrust lags: docs/rl.md); default ``ideal``.
 
 Writes ``OUT/model.zip`` (the SB3 model) and, with ``--normalize``, ``OUT/vecnormalize.pkl``
 (the observation statistics ``auvtrack export-policy`` reads: ``obs_rms.mean``,
@@ -35,13 +37,23 @@ import time
 from pathlib import Path
 
 
-def evaluate(policy, duration: float = 90.0) -> dict:
-    """The policy as a controller on the paper's scenario: IAE per channel from t0 = 10 s."""
+def evaluate(policy, duration: float = 90.0, loop_profile: str = "ideal") -> dict:
+    """The policy as a controller on the paper's scenario, under the loop profile it trained
+    on: IAE per channel from t0 = 10 s."""
     import auvtrack
     from auvtrack.controllers import PolicyController
+    from auvtrack.environment import Environment
+    from auvtrack.measurement import loop_profile as profile_of
 
+    p = profile_of(loop_profile, auvtrack.vehicles.preset("paper"))
+    loop = {}
+    if p.measurement is not None:  # the sensors and thrusters the policy trained with
+        loop = {
+            "measurement": p.measurement,
+            "environment": Environment(actuators=p.actuators),
+        }
     res = auvtrack.simulate(
-        auvtrack.scenarios.paper(PolicyController(policy=policy), duration=duration)
+        auvtrack.scenarios.paper(PolicyController(policy=policy), duration=duration, **loop)
     )
     t0 = 10.0 if duration > 11.0 else 0.0
     iae = auvtrack.metrics.iae(res, t0)
@@ -78,6 +90,13 @@ def main(argv=None) -> int:
     ap.add_argument("--duration", type=float, default=90.0, help="evaluation run [s]")
     ap.add_argument("--threads", action="store_true", help="step the vehicles on threads")
     ap.add_argument(
+        "--loop-profile",
+        choices=("ideal", "realistic"),
+        default="ideal",
+        help="the loop trained and evaluated on: ideal (the true state, no thruster lag) or "
+        "realistic (measured pose and velocity, thruster lag: docs/rl.md)",
+    )
+    ap.add_argument(
         "--normalize", action="store_true", help="VecNormalize observations and rewards"
     )
     args = ap.parse_args(argv)
@@ -105,7 +124,13 @@ def main(argv=None) -> int:
 
         domain = training_domain(args.campaign)
     venv = VecMonitor(
-        TrackingVecEnvSB3(args.num_envs, randomize_start=True, domain=domain, threads=args.threads)
+        TrackingVecEnvSB3(
+            args.num_envs,
+            randomize_start=True,
+            domain=domain,
+            threads=args.threads,
+            loop_profile=args.loop_profile,
+        )
     )
     if args.normalize:
         venv = VecNormalize(venv, gamma=0.99)
@@ -139,10 +164,11 @@ def main(argv=None) -> int:
     )
     if isinstance(venv, VecNormalize):
         venv.training = False
-        learned = evaluate(normalised_policy(model, venv), args.duration)
+        learned = evaluate(normalised_policy(model, venv), args.duration, args.loop_profile)
     else:
-        learned = evaluate(lambda obs: model.predict(obs, deterministic=True)[0], args.duration)
-    pd = evaluate(pd_policy, args.duration)
+        act = lambda obs: model.predict(obs, deterministic=True)[0]  # noqa: E731
+        learned = evaluate(act, args.duration, args.loop_profile)
+    pd = evaluate(pd_policy, args.duration, args.loop_profile)
     for name, r in (("PPO policy", learned), ("PD policy", pd)):
         x, y, psi = r["iae"]
         print(

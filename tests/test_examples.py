@@ -46,9 +46,14 @@ def test_gym_random_agent_runs():
 
 
 @pytest.mark.slow
-def test_train_ppo_trains_saves_and_evaluates(tmp_path):
+@pytest.mark.parametrize("profile", ["ideal", "realistic"])
+def test_train_ppo_trains_saves_and_evaluates(tmp_path, profile):
     pytest.importorskip("stable_baselines3")
-    out = _run("train_ppo.py", "--steps", "2048", "--out", str(tmp_path), "--duration", "12")
+    out = _run(
+        "train_ppo.py",
+        *("--steps", "2048", "--out", str(tmp_path), "--duration", "12"),
+        *("--loop-profile", profile),
+    )
     assert out.returncode == 0, out.stderr
     assert (tmp_path / "model.zip").exists()
     assert re.search(r"PPO policy: (ok|diverged) .*IAE x [\d.]+ m s", out.stdout), out.stdout

@@ -10,9 +10,13 @@ stream by default. A policy so trains on the campaign's distribution of vehicles
 and starts while the samples a campaign evaluates it on (the :data:`~.draws.EVALUATION`
 stream) stay held out.
 
-The environments observe the true state: a drawn ``noise_scale`` and noise seed change
-nothing in training. Sensor noise, the measurement model and the controller's sample
-time of the campaign config are not the environment's (its ``control_period`` is).
+A draw is a plant, its water and a start; what the policy observes is the environment's
+own choice: its ``measurement`` and ``loop_profile`` options (the true state by default,
+the measured pose and velocity with ``loop_profile="realistic"``), its ``noise`` and its
+``control_period``. The campaign config's ``[sensor_noise]``, ``[measurement]`` and
+controller sample time, and a drawn ``noise_scale``, are not passed on: give the
+environment the loop the policy is to be evaluated on (``examples/train_ppo.py
+--loop-profile``).
 """
 
 from __future__ import annotations
