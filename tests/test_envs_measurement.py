@@ -163,3 +163,18 @@ def test_bad_measurement_options_are_refused(kw, match):
         TrackingEnv(**kw)
     with pytest.raises(ConfigError, match=match):
         TrackingVectorEnv(2, **kw)
+
+
+def test_a_ring_of_recent_states_beyond_the_memory_bound_is_refused_by_name(monkeypatch):
+    # a pose outage of most of the episode: the state shown at its end is ~20 s old, so
+    # every sub-env's ring must hold ~20 s of plant states
+    long_outage = {"pose": {"outages": [[0.5, 20.5]]}}
+    env = TrackingVectorEnv(2, measurement=long_outage, duration=30.0)
+    env.reset(seed=0)
+    ring_bytes = 2 * env._ring.shape[1] * 6 * 8
+    built = 2 * (env.n_steps + 1) * 64  # what the construction's check counts
+    assert env._ring.shape[1] > 10_000 and built < ring_bytes // 2
+    monkeypatch.setattr("auvtrack.envs.vector.MAX_NOISE_BYTES", ring_bytes - 1)
+    small = TrackingVectorEnv(2, measurement=long_outage, duration=30.0)  # built: fits
+    with pytest.raises(ConfigError, match=r"measurement: episode 0 of sub-env 0 .* GB"):
+        small.reset(seed=0)

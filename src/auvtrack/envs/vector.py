@@ -262,6 +262,16 @@ class TrackingVectorEnv(gym.vector.VectorEnv):
             self._meas_src[i] = sched.src
             self._meas_noise[i] = sched.noise
             if sched.ring_len > self._ring.shape[1]:
+                ring_bytes = self.num_envs * sched.ring_len * 6 * 8
+                if ring_bytes > MAX_NOISE_BYTES:
+                    # an outage or a run of dropouts as long as the episode: every
+                    # sub-env's ring would hold that many plant states
+                    raise ConfigError(
+                        f"measurement: episode {int(self._episode[i])} of sub-env {i} shows "
+                        f"a state {sched.ring_len - 1} plant steps old, so {self.num_envs} "
+                        f"rings of recent states need {ring_bytes / 1e9:.1f} GB; shorten "
+                        f"the outages or the dropout runs, or use fewer envs"
+                    )
                 # the others keep their rows: each reads slot step % its own ring_len
                 ring = np.zeros((self.num_envs, sched.ring_len, 6))
                 ring[:, : self._ring.shape[1]] = self._ring
