@@ -161,6 +161,44 @@ ENVIRONMENT: dict[str, Signal] = _table(
 """The environment series a run records when it has a current, waves, a disturbance
 series or actuator dynamics (:attr:`auvtrack.Result.environment`)."""
 
+THRUSTER_SERIES = ("thrust_cmd", "thruster_state", "thrust")
+"""The per-thruster series a run with thrusters records (:attr:`auvtrack.Result.thrusters`),
+one channel per thruster (:func:`thruster_signals`)."""
+
+
+def thruster_signals(labels, has_curve) -> dict[str, Signal]:
+    """The :class:`Signal` of each of :data:`THRUSTER_SERIES` for a layout whose thrusters
+    are named ``labels`` (the channels: ``thrust_port``, ``thrust_starboard``, ...) and have
+    a thrust curve where ``has_curve`` is true (their state a shaft speed, else a force)."""
+    labels = tuple(labels)
+    force = ("N",) * len(labels)
+    state = tuple("rad/s" if c else "N" for c in has_curve)
+    if len(state) != len(labels):
+        raise ValueError(f"thruster_signals: {len(labels)} labels, {len(state)} curve flags")
+    return _table(
+        Signal(
+            "thrust_cmd",
+            labels,
+            force,
+            "force allocated to each thruster, f_c of the saturated command tau_sat "
+            "(weighted pseudo-inverse with redistribution)",
+        ),
+        Signal(
+            "thruster_state",
+            labels,
+            state,
+            "each thruster's state: its shaft speed n (a thrust curve; in the curve's "
+            "units) or its force (a force lag); 0 for a thruster without dynamics",
+        ),
+        Signal(
+            "thrust",
+            labels,
+            force,
+            "force each thruster produces: k n|n| of its shaft speed, its force state, "
+            "or f_c at once without dynamics; tau = B f",
+        ),
+    )
+
 
 def resolve(
     declared, extra: Mapping[str, Signal] | None = None, *, owner: str = "controller"

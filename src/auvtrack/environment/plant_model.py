@@ -160,13 +160,9 @@ class PlantModel:
         layout = self.thrusters
         assert layout is not None and self.actuator_index is not None
         start = self.actuator_index
-        forces = layout.forces(x[..., start : start + layout.r])
-        commanded, _ = layout.allocate(np.asarray(tau, dtype=np.float64))
-        lagged = np.array(
-            [t.time_constant > 0 or np.isfinite(t.rate_limit) for t in layout.thrusters]
-        )
-        forces = np.where(lagged, forces, commanded)
-        return forces @ layout.configuration.T + 0.0
+        tau = np.asarray(tau, dtype=np.float64)
+        _, produced, _ = layout.response(x[..., start : start + layout.r], tau)
+        return (produced @ layout.configuration.T + 0.0).reshape(tau.shape)
 
     def allocation(self, tau) -> tuple[np.ndarray, np.ndarray]:
         """The thruster forces (..., r) [N] the saturated command(s) ``tau`` (..., 3) are

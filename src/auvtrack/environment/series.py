@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from .._layout import Fields
+from ..signals import Signal, thruster_signals
 from ..thrusters import MAX_THRUSTERS
 from .kernel import ACTUATOR_STATES
 from .plant_model import BASE_INPUTS
@@ -21,7 +24,21 @@ MAX_EXTRA_STATES = 1 + max(len(ACTUATOR_STATES), MAX_THRUSTERS)
 states."""
 
 
-def environment_series(model, w, idx, eta, nu, tau_sat, extra):
+class PlantSeries(NamedTuple):
+    """The series of a run that come from its plant model (:func:`environment_series`)."""
+
+    environment: dict
+    """Named (n, 3) or (n,) series of what the plant model switched on."""
+    tau: np.ndarray
+    """(n, 3) the applied input [N, N, N m]."""
+    thrusters: dict
+    """Named (n, r) per-thruster series (:data:`auvtrack.signals.THRUSTER_SERIES`), empty
+    without thrusters."""
+    thruster_info: dict[str, Signal]
+    """The :class:`~auvtrack.signals.Signal` of each of ``thrusters``, by name."""
+
+
+def environment_series(model, w, idx, eta, nu, tau_sat, extra) -> PlantSeries:
     """Named series of what the plant model switched on, and the applied input.
 
     Parameters
@@ -36,17 +53,19 @@ def environment_series(model, w, idx, eta, nu, tau_sat, extra):
 
     Returns
     -------
-    series : dict
-        ``nu_c`` (n, 3) the current in the body frame [m/s, m/s, rad/s] (with a current);
-        ``tau_env`` (n, 3) the body-frame force of the force effects (waves, disturbance
-        series, wind, ...) over step k [N, N, N m] (the step's inputs, state at t_k) and
-        ``wave_elevation`` (n,) [m] (with waves); ``tau_sat`` (n, 3) the saturated
-        command that drives the actuators (with actuator dynamics or thrusters);
-        ``allocation_error`` (n, 3) the part of it the thrusters cannot produce,
-        tau_sat - B f_c (with thrusters; the allocation is memoryless, so it is computed
-        here from the recorded command by the kernel's own function).
-    tau : (n, 3)
-        The applied input: ``tau_sat``, or the actuator states where they act.
+    PlantSeries
+        ``environment``: ``nu_c`` (n, 3) the current in the body frame [m/s, m/s, rad/s]
+        (with a current); ``tau_env`` (n, 3) the body-frame force of the force effects
+        (waves, disturbance series, wind, ...) over step k [N, N, N m] (the step's inputs,
+        state at t_k) and ``wave_elevation`` (n,) [m] (with waves); ``tau_sat`` (n, 3) the
+        saturated command that drives the actuators (with actuator dynamics or
+        thrusters); ``allocation_error`` (n, 3) the part of it the thrusters cannot
+        produce, tau_sat - B f_c (with thrusters). ``tau`` the applied input: ``tau_sat``,
+        the actuator states where they act, or B f of the thrusters. ``thrusters`` (with
+        thrusters): ``thrust_cmd`` the allocated forces f_c, ``thruster_state`` the states
+        and ``thrust`` the force f each produces, (n, r) each. The allocation is
+        memoryless, so f_c is computed here from the recorded command by the kernel's own
+        function (:meth:`~auvtrack.thrusters.ThrusterLayout.response`).
     """
     out: dict[str, np.ndarray] = {}
     if model.current is not None:
@@ -58,7 +77,7 @@ def environment_series(model, w, idx, eta, nu, tau_sat, extra):
         )
     env = model.environment
     if env is None:
-        return out, tau_sat
+        return PlantSeries(out, tau_sat, {}, {})
     if model.force_blocks:
         rows = w[idx]
         total: np.ndarray | None = None
@@ -72,13 +91,16 @@ def environment_series(model, w, idx, eta, nu, tau_sat, extra):
         assert total is not None  # at least one block
         out["tau_env"] = total
     if not env.has_actuators:
-        return out, tau_sat
+        return PlantSeries(out, tau_sat, {}, {})
     out["tau_sat"] = tau_sat.copy()
-    if model.thrusters is not None:
-        finite = np.all(np.isfinite(tau_sat), axis=1)  # a stop's last row holds NaN
-        error = np.full_like(tau_sat, np.nan)
-        if finite.any():
-            _, error[finite] = model.allocation(tau_sat[finite])
-        out["allocation_error"] = error
-    state = np.concatenate([eta, nu, extra], axis=1)
-    return out, model.applied(state, tau_sat)
+    layout = model.thrusters
+    if layout is None:
+        state = np.concatenate([eta, nu, extra], axis=1)
+        return PlantSeries(out, model.applied(state, tau_sat), {}, {})
+    start = model.actuator_index - 6
+    states = extra[:, start : start + layout.r].copy()
+    commanded, produced, out["allocation_error"] = layout.response(states, tau_sat)
+    thrusters = {"thrust_cmd": commanded, "thruster_state": states, "thrust": produced}
+    info = thruster_signals(layout.labels, [t.has_curve for t in layout.thrusters])
+    # B f as PlantModel.applied computes it
+    return PlantSeries(out, produced @ layout.configuration.T + 0.0, thrusters, info)

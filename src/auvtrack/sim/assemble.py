@@ -59,7 +59,7 @@ def build_result(pre, status, k, xp, out) -> Result:
     )
     d = out["out_diag"][sl]
     diagnostics = {k: d[:, v] for k, v in diagnostic_slices(type(ctrl).diagnostics).items()}
-    environment, tau_applied = environment_series(
+    plant_series = environment_series(
         model, w, rec_idx[:rows], out_eta[sl], out_nu[sl], out["out_tau"][sl], out_extra[sl]
     )
     return assemble_result(
@@ -71,15 +71,17 @@ def build_result(pre, status, k, xp, out) -> Result:
         eta=out_eta[sl],
         nu=out_nu[sl],
         tau_cmd=out["out_tau_cmd"][sl],
-        tau=tau_applied,
+        tau=plant_series.tau,
         diagnostics=diagnostics,
-        environment=environment,
+        environment=plant_series.environment,
+        thrusters=plant_series.thrusters,
+        thruster_info=plant_series.thruster_info,
     )
 
 
 def assemble_result(scenario, status, t_stop, *, t, ref, eta, nu, tau_cmd, tau, **series):
     """A Result from a loop's status and its recorded rows (``ref`` (n, 9) those rows of the
-    reference); ``series`` are further Result fields (diagnostics, environment)."""
+    reference); ``series`` are further Result fields (diagnostics, environment, thrusters)."""
     ctrl = scenario.controller
     return Result(
         t=t,

@@ -140,7 +140,7 @@ def simulate_python(scenario) -> Result:
         out_eta[k_stop], out_nu[k_stop], out_extra[k_stop] = eta, nu, xp[6:]
         out_cmd[k_stop] = out_tau[k_stop] = np.nan
     idx = record_steps(rows - 1, scenario.record_every)
-    environment, tau_applied = environment_series(
+    plant_series = environment_series(
         model, w, idx, out_eta[idx], out_nu[idx], out_tau[idx], out_extra[idx]
     )
     return assemble_result(
@@ -152,6 +152,8 @@ def simulate_python(scenario) -> Result:
         eta=out_eta[idx],
         nu=out_nu[idx],
         tau_cmd=out_cmd[idx],
-        tau=tau_applied,
-        environment=environment,
+        tau=plant_series.tau,
+        environment=plant_series.environment,
+        thrusters=plant_series.thrusters,
+        thruster_info=plant_series.thruster_info,
     )

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..io import save_mat, save_npz
 from ..metrics import summary
-from ..signals import CORE, DIAGNOSTICS, ENVIRONMENT, RECORDED, Signal
+from ..signals import CORE, DIAGNOSTICS, ENVIRONMENT, RECORDED, THRUSTER_SERIES, Signal
 
 SERIES = RECORDED
 """Names of the core series every Result stores, in file order."""
@@ -24,6 +24,26 @@ ENVIRONMENT_SERIES = tuple(ENVIRONMENT)
 
 def _wrap(a):
     return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
+
+
+def _describe(signals) -> dict:
+    """Signals as the metadata of a file holds them: channels, units, description by name."""
+    return {
+        sig.name: {
+            "channels": list(sig.channels),
+            "units": list(sig.units),
+            "description": sig.description,
+        }
+        for sig in signals
+    }
+
+
+def _signals(described: dict) -> dict:
+    """The :class:`Signal` of each entry of :func:`_describe`'s output, by name."""
+    return {
+        name: Signal(name, tuple(d["channels"]), tuple(d["units"]), d["description"])
+        for name, d in described.items()
+    }
 
 
 @dataclass
@@ -64,7 +84,17 @@ class Result:
         [m/s, m/s, rad/s], ``tau_env`` (n, 3) body-frame force of the waves
         and the disturbance series [N, N, N m], ``wave_elevation`` (n,) [m], and with
         actuator dynamics ``tau_sat`` (n, 3), the saturated command of eq. (2) that
-        drives them (``tau`` is then the applied actuator state).
+        drives them (``tau`` is then the applied actuator state); with thrusters also
+        ``allocation_error`` (n, 3), the part of ``tau_sat`` the thrusters cannot
+        produce, tau_sat - B f_c [N, N, N m].
+    thrusters : dict of named per-thruster series, present only with thrusters
+        (``[thrusters]``, :class:`auvtrack.thrusters.ThrusterLayout`), each (n, r), one
+        column per thruster in the layout's order: ``thrust_cmd`` the forces f_c the
+        command is allocated to [N], ``thruster_state`` each thruster's state (shaft
+        speed, or force), ``thrust`` the force f each produces [N]; ``tau`` is B f.
+    thruster_info : dict
+        The :class:`~auvtrack.signals.Signal` of each of :attr:`thrusters` (its channels
+        are the thrusters' names, ``thrust_port``), by name.
     """
 
     t: np.ndarray
@@ -84,6 +114,8 @@ class Result:
     controller: str = ""
     settings: dict = field(default_factory=dict)
     environment: dict = field(default_factory=dict)
+    thrusters: dict = field(default_factory=dict)
+    thruster_info: dict = field(default_factory=dict)
 
     def __getattr__(self, name):
         # only reached when normal lookup fails: a diagnostic by name, else a clear error
@@ -135,6 +167,7 @@ class Result:
         """
         out = {k: getattr(self, k) for k in SERIES}
         out.update(self.environment)
+        out.update(self.thrusters)
         out["eta_e"] = self.eta_e
         out["eta_e_dot"] = self.eta_e_dot
         return out
@@ -152,10 +185,12 @@ class Result:
         return [s for s in diag if s is not None]  # all of them, after the check
 
     def signals(self) -> list[Signal]:
-        """The :class:`~auvtrack.signals.Signal` of every series: core, environment, diagnostics."""
+        """The :class:`~auvtrack.signals.Signal` of every series: core, environment,
+        thrusters, diagnostics."""
         return (
             [CORE[k] for k in (*SERIES, "eta_e", "eta_e_dot")]
             + [ENVIRONMENT[k] for k in self.environment]
+            + [self.thruster_info[k] for k in self.thrusters]
             + self.diagnostic_signals()
         )
 
@@ -163,7 +198,8 @@ class Result:
         """Every channel as a (n,) column, named by :mod:`auvtrack.signals`'s rule.
 
         ``t``, ``eta_x``, ``eta_y``, ``eta_psi``, ``nu_u``, ..., ``tau_X``, ``tau_Y``,
-        ``tau_N``, ``tau_cmd_X``, ..., ``eta_e_x``, ..., then the diagnostics
+        ``tau_N``, ``tau_cmd_X``, ..., ``eta_e_x``, ..., the environment series, the
+        thrusters' (``thrust_port``, ``thrust_starboard``, ...), then the diagnostics
         (``s_x``, ``m_hat_11``, ``chi_X``, ``J_hat``, ...). :meth:`to_dataframe` and
         the CSV writers use these; :attr:`units` has the same keys.
         """
@@ -200,23 +236,20 @@ class Result:
         return summary(self, t0, **thresholds)["verdict"]
 
     def meta(self) -> dict:
-        """Status, seed, controller, settings and the diagnostics' signals (JSON friendly)."""
-        info = {}
-        for sig in self.diagnostic_signals():
-            info[sig.name] = {
-                "channels": list(sig.channels),
-                "units": list(sig.units),
-                "description": sig.description,
-            }
-        return {
+        """Status, seed, controller, settings, the diagnostics' signals and, with thrusters,
+        the thruster series' signals (JSON friendly)."""
+        out = {
             "status": self.status,
             "message": self.message,
             "t_stop": self.t_stop,
             "seed": self.seed,
             "controller": self.controller,
             "settings": self.settings,
-            "diagnostics": info,
+            "diagnostics": _describe(self.diagnostic_signals()),
         }
+        if self.thrusters:  # absent without thrusters: the files of other runs are unchanged
+            out["thrusters"] = _describe(self.thruster_info[k] for k in self.thrusters)
+        return out
 
     def to_dataframe(self):
         """A pandas DataFrame of :meth:`columns`; ``df.attrs["units"]`` holds :attr:`units`."""
@@ -254,10 +287,9 @@ class Result:
             kw = {k: z[k] for k in SERIES}
             diags = {k[len(DIAG_PREFIX) :]: z[k] for k in z.files if k.startswith(DIAG_PREFIX)}
             env = {k: z[k] for k in ENVIRONMENT_SERIES if k in z.files}
-        info = {
-            name: Signal(name, tuple(d["channels"]), tuple(d["units"]), d["description"])
-            for name, d in meta.get("diagnostics", {}).items()
-        }
+            thr_info = _signals(meta.get("thrusters", {}))
+            thr = {k: z[k] for k in THRUSTER_SERIES if k in thr_info and k in z.files}
+        info = _signals(meta.get("diagnostics", {}))
         # keep the order the controller declared (the meta's), not the archive's
         order = list(info) + [k for k in diags if k not in info]
         return cls(
@@ -265,6 +297,8 @@ class Result:
             diagnostics={k: diags[k] for k in order if k in diags},
             diagnostic_info=info,
             environment=env,
+            thrusters=thr,
+            thruster_info={k: thr_info[k] for k in thr},
             status=meta["status"],
             message=meta["message"],
             t_stop=meta["t_stop"],

@@ -120,10 +120,16 @@ class ThrusterLayout:
         return PER_THRUSTER.size * self.r
 
     @property
+    def labels(self) -> tuple[str, ...]:
+        """Each thruster's name with its spaces as underscores: the channel of its series."""
+        return tuple(t.name.replace(" ", "_") for t in self.thrusters)
+
+    @property
     def state_names(self) -> tuple[str, ...]:
         """One plant state per thruster: ``n_<name>`` (shaft speed) or ``f_<name>`` (force)."""
         return tuple(
-            ("n_" if t.has_curve else "f_") + t.name.replace(" ", "_") for t in self.thrusters
+            ("n_" if t.has_curve else "f_") + label
+            for t, label in zip(self.thrusters, self.labels, strict=True)
         )
 
     def params(self, time_step: float | None = None) -> np.ndarray:
@@ -193,6 +199,47 @@ class ThrusterLayout:
             else:
                 out[..., j] = x[..., j]
         return out
+
+    @property
+    def lagged(self) -> np.ndarray:
+        """(r,) bool: True for a thruster with dynamics (a time constant or a rate limit),
+        whose force is that of its state; False for one whose allocated force acts at once
+        (the kernel's 1/T = 0 of :meth:`params` for any plant step)."""
+        return np.array(
+            [t.time_constant > 0 or np.isfinite(t.rate_limit) for t in self.thrusters], dtype=bool
+        )
+
+    def response(self, states, tau) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """What the thrusters do with held saturated commands ``tau`` (n, 3) from states
+        ``states`` (n, r) (:attr:`state_names`), as the plant kernel computes it.
+
+        Returns
+        -------
+        commanded : ndarray, shape (n, r)
+            The allocated forces f_c [N] (:meth:`allocate`).
+        produced : ndarray, shape (n, r)
+            The force each thruster applies [N]: that of its state (:meth:`forces`) for a
+            thruster with dynamics, f_c for one without; the vehicle feels B f.
+        residual : ndarray, shape (n, 3)
+            tau - B f_c, what the allocation could not produce [N, N, N m].
+
+        A row whose command is not finite (the last row of a stopped run) has NaN
+        commanded forces and residual; a thruster with dynamics still has the force of
+        its state there.
+        """
+        x = np.asarray(states, dtype=np.float64).reshape(-1, self.r)
+        t = np.asarray(tau, dtype=np.float64).reshape(-1, 3)
+        if x.shape[0] != t.shape[0]:
+            raise ConfigError(
+                f"thrusters: {x.shape[0]} rows of states against {t.shape[0]} rows of tau"
+            )
+        commanded = np.full((t.shape[0], self.r), np.nan)
+        residual = np.full_like(t, np.nan)
+        finite = np.all(np.isfinite(t), axis=1)
+        if finite.any():
+            commanded[finite], residual[finite] = allocate_many(self.params(), self.r, t[finite])
+        produced = np.where(self.lagged, self.forces(x), commanded)
+        return commanded, produced, residual
 
     def describe(self) -> dict:
         """The layout, JSON friendly."""
