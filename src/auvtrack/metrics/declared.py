@@ -164,8 +164,10 @@ DECLARED = (
     Metric(
         "energy",
         "N^2 s",
-        "control energy: integral of tau^T tau of the applied (saturated) input "
-        "from t = 0; the yaw moment's (N m)^2 added as a number",
+        "control energy: integral of tau^T tau of the applied input, what the vehicle "
+        "gets (the saturated command of eq. (2), the actuator states with actuator "
+        "dynamics, B f of the thrusters with thrusters), from t = 0; the yaw moment's "
+        "(N m)^2 added as a number",
         lambda res, ctx: series.control_energy(res, 0.0),
         "trapezoid of ||tau||^2 of the applied input over every sample",
         (("energy", 1),),

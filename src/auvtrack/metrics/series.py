@@ -111,10 +111,13 @@ def comprehensive_error(res) -> np.ndarray:
 def control_energy(res, t0: float = 0.0) -> float:
     """Control energy: integral of tau^T tau of the applied input over [t0, end].
 
-    tau is the saturated input of eq. (2) that reaches the vehicle (not the
-    command), tau^T tau = tau_X^2 + tau_Y^2 + tau_N^2 [N^2 s], the yaw moment's
-    (N m)^2 added as a number. The paper prints no energy measure; this is the
-    usual quadratic one, and the ``energy`` of :func:`summary` (from t = 0).
+    tau is ``res.tau``, the input that reaches the vehicle (not the command): the
+    saturated command of eq. (2), the actuator states on a plant with actuator
+    dynamics, B f of the thruster forces on one with thrusters. tau^T tau = tau_X^2 +
+    tau_Y^2 + tau_N^2 [N^2 s], the yaw moment's (N m)^2 added as a number. The paper
+    prints no energy measure; this is the usual quadratic one, and the ``energy`` of
+    :func:`summary` (from t = 0) and of the compiled loop's running sum
+    (:mod:`auvtrack.sim.accumulate`), which reads the same applied input.
     """
     t, m = _window(res, t0)
     return float(_integral(t, np.sum(res.tau[m] ** 2, axis=1)))

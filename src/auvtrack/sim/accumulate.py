@@ -12,9 +12,13 @@ The running vector ``acc`` (float64, length :data:`N_ACC`) has its inputs ``acc[
 and ``acc[A_ACT:A_ACT + 3]`` (where the applied input is read) set by
 :func:`new_accumulator`; everything else is the loop's.
 
-The applied input of eq. (2) is the saturated command ``tau``, except on a channel with
-actuator dynamics, where it is the actuator's state in the plant state vector: the sample
-reads it at the index given for that channel (``Result.tau`` reads the same state).
+The applied input, the one ``energy`` integrates, is what the vehicle gets, as
+``Result.tau`` has it: the saturated command ``tau`` of eq. (2), except on a channel with
+actuator dynamics, where it is the actuator's state in the plant state vector (the sample
+reads it at the index given for that channel), and with thrusters B f, the force of their
+states (or the allocated force of one without dynamics): the layout's parameter block is
+copied into the running vector and the sample calls the plant kernel's own function
+(:func:`auvtrack.thrusters.dynamics.thruster_rates`).
 """
 
 from __future__ import annotations
@@ -28,6 +32,9 @@ from .. import _jit_cache  # noqa: F401 - numba's cache directory, before the fi
 from .._layout import Fields
 from .._numerics import wrap_angle
 from ..metrics import ACCUMULATED, DECLARED, SETTLING_BAND_RAD
+from ..thrusters import MAX_THRUSTERS
+from ..thrusters.allocation import PER_THRUSTER, work_size
+from ..thrusters.dynamics import thruster_rates
 
 # --- layout of the running vector --------------------------------------------------
 PREVIOUS = Fields(("abs_e", 3), ("e2", 3), ("t_abs_e", 3), ("tau2", 1))
@@ -41,6 +48,9 @@ _COMMON = (
     ("tlast", 1),  # time of the last sample [s]
     ("prev", PREVIOUS.size),  # the previous sample (PREVIOUS)
     ("act", 3),  # plant-state index of each channel's applied input, -1: tau (input)
+    ("thr", 2),  # thrusters: their number r (0: none) and first plant-state index (input)
+    ("thr_params", PER_THRUSTER.size * MAX_THRUSTERS),  # the layout's block (input)
+    ("thr_work", work_size(MAX_THRUSTERS)),  # the allocation's work vector
 )
 
 
@@ -81,6 +91,10 @@ A_ENERGY = ACC.at("energy")
 A_SAT = ACC.at("sat")
 A_ELAST = ACC.at("elast")
 A_ACT = ACC.at("act")
+A_THR = ACC.at("thr")
+A_THR_P = ACC.at("thr_params")
+A_THR_W = ACC.at("thr_work")
+N_THR_W = work_size(MAX_THRUSTERS)
 A_BAND = ACC.at("band")
 A_TIN = ACC.at("tin")
 A_EINIT = ACC.at("einit")
@@ -153,6 +167,7 @@ def new_accumulator(
     tau_max=(math.nan, math.nan, math.nan),
     band=SETTLING_BAND_RAD,
     control_period: float = 0.0,
+    thrusters=None,
 ) -> np.ndarray:
     """An empty running vector for metrics windowed from ``t0`` [s].
 
@@ -161,6 +176,10 @@ def new_accumulator(
     the input limits (``command_peak_ratio``; NaN when unknown), ``band`` (3,) the settling
     band [m, m, rad], ``control_period`` [s] the controller's sample period (the
     ``command_rate_peak`` divides a command step by it; 0: by the step's dt).
+    ``thrusters``: ``(block, r, index)`` for a plant with a thruster layout, its parameter
+    block as the plant kernel reads it (:meth:`auvtrack.thrusters.ThrusterLayout.params`),
+    the number of thrusters and the index of the first thruster state: the applied input
+    is then B f of the thrusters (``applied_index`` is not read).
     """
     acc = np.zeros(N_ACC)
     acc[A_T0] = t0
@@ -173,6 +192,17 @@ def new_accumulator(
     acc[A_TC] = control_period
     acc[A_AT_PEAK] = -np.inf
     acc[A_XT_PEAK] = -np.inf
+    if thrusters is not None:
+        block, r, index = thrusters
+        block = np.asarray(block, dtype=np.float64)
+        if not 0 < int(r) <= MAX_THRUSTERS or block.shape != (PER_THRUSTER.size * int(r),):
+            raise ValueError(
+                f"thrusters: expected 1 to {MAX_THRUSTERS} thrusters and a block of "
+                f"{PER_THRUSTER.size} entries each, got r = {r}, block {block.shape}"
+            )
+        acc[A_THR] = int(r)
+        acc[A_THR + 1] = int(index)
+        acc[A_THR_P : A_THR_P + block.size] = block
     return acc
 
 
@@ -189,6 +219,17 @@ def _applied(acc, i, xp, tau):
     """The applied input of channel i: the actuator state, or the saturated command."""
     j = int(acc[A_ACT + i])
     return tau[i] if j < 0 else xp[j]
+
+
+@njit(cache=True, inline="always")
+def _thrust(acc, xp, tau):
+    """The force B f the thrusters apply for the held command ``tau`` and their states in
+    ``xp``, as the plant kernel computes it (at a stop, NaN tau: NaN unless every thruster
+    has dynamics)."""
+    work = acc[A_THR_W : A_THR_W + N_THR_W]
+    r = int(acc[A_THR])
+    nb = int(acc[A_THR + 1])
+    return thruster_rates(acc, A_THR_P, r, tau[0], tau[1], tau[2], xp, nb, work)
 
 
 @njit(cache=True, inline="always")
@@ -287,7 +328,10 @@ def accumulate(acc, t, xp, ref_k, tau_cmd, tau):
     e1 = xp[1] - ref_k[1]
     e2 = wrap_angle(xp[2] - ref_k[2])  # eq. (3), yaw wrapped as Result.eta_e
     a0, a1, a2 = abs(e0), abs(e1), abs(e2)
-    u0, u1, u2 = _applied(acc, 0, xp, tau), _applied(acc, 1, xp, tau), _applied(acc, 2, xp, tau)
+    if acc[A_THR] > 0.0:
+        u0, u1, u2 = _thrust(acc, xp, tau)
+    else:
+        u0, u1, u2 = _applied(acc, 0, xp, tau), _applied(acc, 1, xp, tau), _applied(acc, 2, xp, tau)
     en = u0 * u0 + u1 * u1 + u2 * u2
     first = acc[A_N] == 0.0
     inside = t >= acc[A_T0] - WINDOW_SLACK

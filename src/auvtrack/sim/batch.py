@@ -302,6 +302,16 @@ class _Packed:
     prepared: list = field(default_factory=list)  # per case: its Prepared run
 
 
+def _thrusters_of(model):
+    """``(block, r, index)`` of :func:`~.accumulate.new_accumulator` for a plant model with
+    thrusters (the block as the plant's parameters hold it), None without."""
+    layout = model.thrusters
+    if layout is None:
+        return None
+    o = model.actuator_block
+    return model.params[o : o + layout.block_size], layout.r, model.actuator_index
+
+
 def _offsets(lengths) -> np.ndarray:
     off = np.zeros(len(lengths) + 1, dtype=np.int64)
     np.cumsum(lengths, out=off[1:])
@@ -375,6 +385,7 @@ def _pack(scenarios, index, models, t0s, bands, record: bool, threads: int = 1) 
                 tau_max=run.tau_max,
                 band=bands[i],
                 control_period=run.h * run.control_every,
+                thrusters=_thrusters_of(pre.model),
             )
         )
         scal["noise_k0"].append(pre.noise_k0)
