@@ -84,7 +84,7 @@ def cybership2_layout() -> ThrusterLayout:
     0.566 N (its lift coefficient ``k1Ldelta1`` at the usual 35 deg rudder limit on a
     propeller at its limit); the bow thruster 0.5 N each way; every state's time constant
     0.1 s (the Otter's T_n), no rate limit. The attainable box is then
-    [2, 1.633, 1.050] (N, N, N m), against the preset's [2, 1.5, 1.5].
+    [2, 1.633, 1.056] (N, N, N m), against the preset's [2, 1.5, 1.5].
     """
     prop = dict(
         l_x=-0.54,
