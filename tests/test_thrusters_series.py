@@ -182,3 +182,12 @@ def test_response_by_hand():
     np.testing.assert_array_equal(produced[:2], [[1.0, 4.0], [2.0, 10.0]])
     assert np.isnan(commanded[2]).all() and np.isnan(residual[2]).all()
     assert produced[2, 0] == 3.0 and np.isnan(produced[2, 1])
+
+
+def test_simulate_batch_records_the_same_thruster_series(otter_run):
+    sc = _build(_config("otter"))
+    got = auvtrack.simulate_batch([sc], threads=1, record=True).results[0]
+    assert list(got.thrusters) == list(THRUSTER_SERIES)
+    for key in THRUSTER_SERIES:
+        np.testing.assert_array_equal(got.thrusters[key], otter_run.thrusters[key])
+    assert got.thruster_info == otter_run.thruster_info
