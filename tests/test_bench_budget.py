@@ -20,6 +20,12 @@ def test_the_sizes_declare_trials_per_option_and_seeds():
         ({"trials": 3, "trials_per_dimension": 1}, "not both"),
         ({"trials_per_dimension": 0}, "--trials-per-dim: expected a positive integer"),
         ({"trials_per_dimension": 1, "seeds": 0}, "--seeds: expected a positive integer"),
+        # the suite's two vehicles only (an Otter has no scaled paths): said before any work
+        (
+            {"trials_per_dimension": 1, "vehicles": ("otter",)},
+            r"vehicles: expected some of \['paper', 'cybership2'\], got \['otter'\]",
+        ),
+        ({"trials_per_dimension": 1, "vehicles": ()}, "vehicles: expected some of"),
     ):
         with pytest.raises(ConfigError, match=message):
             BenchSize("bad", train_samples=1, eval_samples=1, duration=2.0, **kwargs)

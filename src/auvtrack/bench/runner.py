@@ -117,6 +117,13 @@ class BenchSize:
                 continue
             if isinstance(v, bool) or not isinstance(v, int) or v < 1:
                 raise ConfigError(f"{flag}: expected a positive integer, got {v!r}")
+        unknown = [v for v in self.vehicles if v not in VEHICLES]
+        if unknown or not self.vehicles:
+            # the suite's vehicles only: each has its paths scaled to what it can fly
+            raise ConfigError(
+                f"bench size: vehicles: expected some of {list(VEHICLES)}, got "
+                f"{list(self.vehicles)}"
+            )
 
     def describe(self) -> str:
         """The budget in words, for the command's output and the report."""
