@@ -119,6 +119,32 @@ def test_a_run_too_large_for_memory_is_refused_before_work():
         auvtrack.simulate(auvtrack.scenarios.paper(duration=1e7))
 
 
+def test_the_size_check_counts_three_series_per_thruster(monkeypatch):
+    import importlib
+
+    sim_mod = importlib.import_module("auvtrack.sim.simulate")  # the module, not the function
+    base = dict(duration=100.0, time_step=0.001, n_diag=0, n_inputs=3, n_extra=0)
+    n = sim_mod.check_run_size(**base)
+    # the least memory (in 64 KiB steps) that holds a run without thrusters: two thrusters
+    # (6 series of n + 2 rows, 4.8 MB) no longer fit in it
+    lo, hi = 0, 2**20
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        monkeypatch.setattr(sim_mod, "_physical_memory", lambda m=mid: 2 * m * 2**16)
+        try:
+            sim_mod.check_run_size(**base)
+            hi = mid
+        except auvtrack.ConfigError:
+            lo = mid
+    plain = hi * 2**16
+    monkeypatch.setattr(sim_mod, "_physical_memory", lambda: 2 * plain)
+    sim_mod.check_run_size(**base)
+    with pytest.raises(auvtrack.ConfigError, match="GiB"):
+        sim_mod.check_run_size(**base, n_thrusters=2)
+    monkeypatch.setattr(sim_mod, "_physical_memory", lambda: 2 * (plain + 6 * (n + 2) * 8))
+    sim_mod.check_run_size(**base, n_thrusters=2)
+
+
 def test_a_kernel_writing_past_its_diagnostics_is_named():
     from auvtrack.controllers import ProposedController
 

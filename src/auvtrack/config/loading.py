@@ -93,6 +93,7 @@ def parse_config(data: dict | None = None) -> Config:
         sim.duration,
         sim.time_step,
         sim.record_every,
+        n_thrusters=0 if layout is None else layout.r,
         field="simulation.duration",
         step_name="simulation.time_step",
     )

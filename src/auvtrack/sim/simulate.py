@@ -41,6 +41,7 @@ def check_run_size(
     n_diag: int = 19,
     n_inputs: int = MAX_INPUT_COLUMNS,
     n_extra: int = MAX_EXTRA_STATES,
+    n_thrusters: int = 0,
     field: str = "simulation.duration",
     step_name: str = "time_step",
 ) -> int:
@@ -52,7 +53,8 @@ def check_run_size(
     than half of this machine's memory. ``n_diag``: diagnostics recorded per row
     (the controller's count; 19, the proposed controller's, when not known yet);
     ``n_inputs``, ``n_extra``: the plant's input columns and own states (by default the
-    most any plant of :mod:`auvtrack.environment` has).
+    most any plant of :mod:`auvtrack.environment` has); ``n_thrusters``: its thrusters,
+    each recorded as three series (:attr:`Result.thrusters`; default none).
     """
     n = steps(field, duration, time_step, step_name=step_name)
     n_rec = n // max(int(record_every), 1) + 2
@@ -60,6 +62,7 @@ def check_run_size(
     per_step = REFERENCE_ROW.size + NOISE_ROW.size + _TIME_ROW + n_inputs
     # recorded: core series, diagnostics, plant states and environment series
     per_row = len(CORE_RECORDS) * 3 + n_diag + n_extra + ENVIRONMENT_SERIES.size
+    per_row += 3 * n_thrusters  # allocated force, state and force of each thruster
     need = ((n + 1) * per_step + n_rec * per_row) * 8
     total = _physical_memory()
     if need > total / 2:
@@ -108,6 +111,7 @@ def simulate(
         n_diag=scenario.controller.n_diagnostics,
         n_inputs=model.n_inputs,
         n_extra=model.n_state - 6,
+        n_thrusters=0 if model.thrusters is None else model.thrusters.r,
     )
     pre = prepare(scenario, model=model)
     assert pre.controller is not None  # a compiled controller (python_step is handled above)
