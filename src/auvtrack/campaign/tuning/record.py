@@ -2,9 +2,9 @@
 
 A trial's record is one Optuna user attribute, ``"record"``, a mapping written in one
 call when the trial is told. Optuna commits every ``set_user_attr`` as its own SQLite
-transaction; the 25 keys of a record written one by one took about as long as the
-trial's own runs (0.67 s against 0.31 s per trial in one call, measured on this 2-core
-machine under load, five trials, best of three). Studies written by an older auvtrack
+transaction, so a record's 25 keys written one by one cost 25 commits a trial
+(``benchmarks/bench_tune_storage.py``: 254 ms a trial key by key against 72 ms in one
+call, on this 2-core machine at load 3-5). Studies written by an older auvtrack
 hold the same keys as separate attributes: :func:`record_of` reads both.
 """
 
