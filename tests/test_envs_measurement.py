@@ -9,13 +9,14 @@ from auvtrack import ConfigError
 
 pytest.importorskip("gymnasium")
 
+from measurement_models import MIXED  # noqa: E402
+
 import auvtrack  # noqa: E402
 from auvtrack.controllers.mlp import MLPController, policy_action  # noqa: E402
 from auvtrack.controllers.policy import PolicyController, pd_policy  # noqa: E402
 from auvtrack.environment import Environment  # noqa: E402
 from auvtrack.envs import TrackingEnv, TrackingVectorEnv  # noqa: E402
 from auvtrack.measurement import (  # noqa: E402
-    ChannelGroup,
     Measurement,
     loop_profile,
     schedule,
@@ -24,21 +25,6 @@ from auvtrack.scenarios import paper  # noqa: E402
 from auvtrack.vehicles import paper_auv  # noqa: E402
 
 POLICY = Path(__file__).resolve().parents[1] / "examples" / "policies" / "ppo_tracking.npz"
-# every part of the model at once: rates whose samples fall inside a control period (7 Hz
-# and 13 Hz against 20 Hz), delays, noise, a Gauss-Markov noise, dropouts,
-# an outage (its hold makes the ring longer than the delay's)
-MIXED = Measurement(
-    pose=ChannelGroup(
-        rate=7.0,
-        delay=0.15,
-        noise_std=[0.1, 0.1, 0.01],
-        dropout_probability=0.3,
-        outages=[(1.0, 1.6)],
-    ),
-    velocity=ChannelGroup(
-        rate=13.0, noise_std=[0.01, 0.01, 0.002], correlation_time=0.3, dropout_probability=0.1
-    ),
-)
 
 
 def _episode_scenario(env, controller, start):

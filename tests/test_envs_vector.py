@@ -131,30 +131,13 @@ def test_equality_with_sensor_noise_on_the_observation(noise):
 
 @pytest.mark.parametrize("threads", [False, True])
 def test_sub_environments_with_a_measurement_equal_the_single_one(threads):
-    from auvtrack.measurement import ChannelGroup, Measurement
-    from auvtrack.sensors import SensorNoise
+    from measurement_models import MIXED
 
-    # every part of the model: rates sampling inside a control period (7 and 13 Hz against
-    # 20), delays, noise (one Gauss-Markov), dropouts, an outage
-    mixed = Measurement(
-        pose=ChannelGroup(
-            rate=7.0,
-            delay=0.15,
-            noise_std=[0.1, 0.1, 0.01],
-            dropout_probability=0.3,
-            outages=[(1.0, 1.6)],
-        ),
-        velocity=ChannelGroup(
-            rate=13.0,
-            noise_std=[0.01, 0.01, 0.002],
-            correlation_time=0.3,
-            dropout_probability=0.1,
-        ),
-    )
+    from auvtrack.sensors import SensorNoise
 
     kw = {
         **SHORT,
-        "measurement": mixed,
+        "measurement": MIXED,
         "loop_profile": "realistic",
         "sensor_noise": SensorNoise(start=0.5, stop=2.0),
     }
