@@ -40,7 +40,7 @@ from ..controllers.checker import actuation_conditions
 from ..options import Option, Options
 from ..thrusters import KINDS, LAYOUTS, MAX_THRUSTERS, Thruster, ThrusterLayout, layout
 from ..vehicles import PRESETS
-from .declared import Declared, section_model
+from .declared import Declared, declared
 from .errors import _pydantic_message
 from .fields import _rad, _Section
 from .inert import _SHOWN, InputWarning
@@ -80,16 +80,15 @@ THRUSTER = Options(
 )
 """The keys of one ``[[thrusters]]`` table."""
 
+
+@declared(THRUSTER)
+class ThrusterConfig(Declared):
+    """``[[thrusters]]``: one thruster as mounted."""
+
+
 if TYPE_CHECKING:
-
-    class ThrusterConfig(Declared):
-        """``[[thrusters]]``: one thruster as mounted."""
-
     PresetName = str
-else:
-    ThrusterConfig = section_model(
-        "ThrusterConfig", THRUSTER, "``[[thrusters]]``: one thruster as mounted.", __name__
-    )
+else:  # the names of auvtrack.thrusters.LAYOUTS, checked by pydantic
     PresetName = Literal[tuple(LAYOUTS)]
 
 
