@@ -162,7 +162,7 @@ class PlantModel:
         start = self.actuator_index
         tau = np.asarray(tau, dtype=np.float64)
         _, produced, _ = layout.response(x[..., start : start + layout.r], tau)
-        return (produced @ layout.configuration.T + 0.0).reshape(tau.shape)
+        return layout.generalised(produced).reshape(tau.shape)
 
     def allocation(self, tau) -> tuple[np.ndarray, np.ndarray]:
         """The thruster forces (..., r) [N] the saturated command(s) ``tau`` (..., 3) are

@@ -102,5 +102,4 @@ def environment_series(model, w, idx, eta, nu, tau_sat, extra) -> PlantSeries:
     commanded, produced, out["allocation_error"] = layout.response(states, tau_sat)
     thrusters = {"thrust_cmd": commanded, "thruster_state": states, "thrust": produced}
     info = thruster_signals(layout.labels, [t.has_curve for t in layout.thrusters])
-    # B f as PlantModel.applied computes it
-    return PlantSeries(out, produced @ layout.configuration.T + 0.0, thrusters, info)
+    return PlantSeries(out, layout.generalised(produced), thrusters, info)

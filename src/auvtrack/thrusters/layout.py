@@ -142,7 +142,8 @@ class ThrusterLayout:
         tc = np.array([t.time_constant for t in self.thrusters])
         rate = np.array([t.rate_limit for t in self.thrusters])
         h = 0.0 if time_step is None else float(time_step)
-        lagged = (tc > 0) | (np.isfinite(rate) & (h > 0))
+        # without a plant step a pure rate limiter has no lag to run as
+        lagged = self.lagged & ((tc > 0) | (h > 0))
         inv_t = np.where(lagged, 1.0 / np.where(tc > 0, tc, h if h > 0 else 1.0), 0.0)
         out = np.empty(PER_THRUSTER.size * r)
         b = self.configuration
@@ -208,6 +209,11 @@ class ThrusterLayout:
         return np.array(
             [t.time_constant > 0 or np.isfinite(t.rate_limit) for t in self.thrusters], dtype=bool
         )
+
+    def generalised(self, forces) -> np.ndarray:
+        """tau = B f (..., 3) [N, N, N m] of thruster forces ``forces`` (..., r) [N] (+ 0.0:
+        a channel no thruster acts on is 0, not -0)."""
+        return np.asarray(forces, dtype=np.float64) @ self.configuration.T + 0.0
 
     def response(self, states, tau) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """What the thrusters do with held saturated commands ``tau`` (n, 3) from states
