@@ -1,18 +1,20 @@
 """What the benchmark suite's paths ask of CyberShip II, and how its sensors limit the gains.
 
-The analysis behind docs/benchmark.md ("What the full suite found", CyberShip II), run as
-``python examples/cybership2_suite_limits.py`` (about two minutes on two cores). Two tables:
+The analysis behind CyberShip II's half of the suite (docs/benchmark.md, "What a ranking on
+CyberShip II needs"), run as ``python examples/cybership2_suite_limits.py`` (under a minute
+on two cores). Two tables:
 
-1. **Thrust the paths ask.** Each path scenario of the suite on CyberShip II at the suite's
-   scale (0.3) and two smaller ones, flown with the thrust limits lifted (1000 N, 1000 N,
-   1000 N m), the ideal loop and PID's defaults: the largest |tau| after 20 s, against the
-   vehicle's limits (2 N, 1.5 N, 1.5 N m). The suite keeps a path's headings and its time
-   axis, so its turns ask the same rotation rates of every vehicle.
-2. **Sensors against gains.** The suite's sine on CyberShip II with the start as the suite
-   writes it, PID at its defaults and at 0.3 and 0.1 times its gains (k_p, k_d, k_i), and the
+1. **Thrust the paths ask, by time scale.** Each path scenario of the suite on CyberShip II
+   at the suite's length scale (L = 0.3) and on time axes stretched by T = 1, 1.5, 2 and
+   2.5, flown with the thrust limits lifted (1000 N, 1000 N, 1000 N m), the ideal loop and
+   PID's defaults: the largest |tau| after 20 T s (the start's transient left out), against
+   the vehicle's limits (2 N, 1.5 N, 1.5 N m). Suite 2026.2 flew CyberShip II at T = 1;
+   2026.3 at T = 2.
+2. **Sensors against gains.** The suite's sine on CyberShip II as suite 2026.3 writes it
+   (T = 2), PID at its defaults and at 0.3 and 0.1 times its gains (k_p, k_d, k_i), and the
    other model-based controllers at their defaults, under the realistic profile's sensors
-   (USBL/DVL class: 5 Hz, 0.15 s, 0.1 m) and under motion-capture sensors of a model basin
-   (50 Hz, 20 ms, 2 mm / 0.1 deg; velocity 5 mm/s, 0.5 deg/s), both with the profile's 0.1 s
+   (USBL/DVL class: 5 Hz, 0.15 s, 0.1 m) and under the basin profile's (motion capture:
+   50 Hz, 20 ms, 2 mm / 0.1 deg; velocity 5 mm/s, 0.5 deg/s), both with the profiles' 0.1 s
    thrust lag: the fraction of the run saturated per channel, the command's variation per
    second after t0 relative to tau_max (the tuner's bound is 5), the peak command over tau_max
    (bound 20) and the failure verdict. The tuner needs at most 20 % saturation per channel.
@@ -22,7 +24,6 @@ from __future__ import annotations
 
 import copy
 import dataclasses
-import math
 
 import numpy as np
 
@@ -33,11 +34,8 @@ from auvtrack.metrics import summary
 
 CS2 = VEHICLES["cybership2"]
 LIMITS = (2.0, 1.5, 1.5)  # vehicles/presets.py: CyberShip II's tau_max [N, N, N m]
-PATHS = ("sine", "circle", "figure8", "lawnmower", "waypoints")
-MOTION_CAPTURE = {
-    "pose": {"rate": 50.0, "delay": 0.02, "noise_std": [0.002, 0.002, math.radians(0.1)]},
-    "velocity": {"rate": 50.0, "delay": 0.02, "noise_std": [0.005, 0.005, math.radians(0.5)]},
-}
+PATHS = ("sine", "circle", "figure8", "lawnmower", "waypoints", "corner")
+TIME_SCALES = (1.0, 1.5, 2.0, 2.5)
 
 
 def _run(data: dict):
@@ -47,24 +45,25 @@ def _run(data: dict):
 
 def thrust_asked() -> None:
     by_name = {s.name: s for s in SCENARIOS}
-    print("1. Largest |tau| after 20 s with the limits lifted (ideal loop, PID defaults)")
-    print(f"   {'scale':>5s} {'scenario':10s} {'X [N]':>7s} {'Y [N]':>7s} {'N [N m]':>8s}")
-    for scale in (0.3, 0.2, 0.15):
-        vehicle = dataclasses.replace(CS2, scale=scale)
+    print(
+        f"1. Largest |tau| after 20 T s, limits lifted (ideal loop, PID defaults, L = {CS2.scale})"
+    )
+    print(f"   {'T':>5s} {'scenario':10s} {'X [N]':>7s} {'Y [N]':>7s} {'N [N m]':>8s}")
+    for time_scale in TIME_SCALES:
+        vehicle = dataclasses.replace(CS2, time_scale=time_scale)
         for name in PATHS:
             data = scenario_config(by_name[name], vehicle, realistic=False)
             big = [1000.0, 1000.0, 1000.0]
             data["vehicle"]["tau_max"] = big
             data["controller"] = {"kind": "pid", "tau_max": big}
             r = _run(data)
-            peak = np.abs(r.tau[r.t >= 20.0]).max(axis=0)
-            print(f"   {scale:5.2f} {name:10s} {peak[0]:7.2f} {peak[1]:7.2f} {peak[2]:8.3f}")
+            peak = np.abs(r.tau[r.t >= 20.0 * time_scale]).max(axis=0)
+            print(f"   {time_scale:5.2f} {name:10s} {peak[0]:7.2f} {peak[1]:7.2f} {peak[2]:8.3f}")
     print(f"   limits           {LIMITS[0]:7.2f} {LIMITS[1]:7.2f} {LIMITS[2]:8.3f}")
 
 
 def sensors_against_gains() -> None:
     sine = next(s for s in SCENARIOS if s.name == "sine")
-    base = scenario_config(sine, CS2)  # the realistic profile, the suite's start
     pid = {"proportional_gain": 7.2, "derivative_gain": 6.0, "integral_gain": 2.0}
     controllers = {
         "pid x1": {"kind": "pid"},
@@ -74,16 +73,15 @@ def sensors_against_gains() -> None:
         "smc": {"kind": "smc"},
         "proposed": {"kind": "proposed"},
     }
-    print("\n2. The sine on CyberShip II: sensors against gains (0.1 s thrust lag in both)")
+    print(f"\n2. The sine on CyberShip II (T = {CS2.time_scale:g}): sensors against gains")
     print(
-        f"   {'sensors':15s} {'controller':13s} {'saturated X/Y/N':>17s} "
+        f"   {'profile':15s} {'controller':13s} {'saturated X/Y/N':>17s} "
         f"{'variation/tau_max':>20s} {'peak/tau_max':>12s}  verdict"
     )
-    for sensors in ("realistic", "motion capture"):
+    for profile in ("realistic", "basin"):
+        base = scenario_config(sine, dataclasses.replace(CS2, profile=profile))
         for label, ctrl in controllers.items():
             data = copy.deepcopy(base)
-            if sensors == "motion capture":
-                data["measurement"] = copy.deepcopy(MOTION_CAPTURE)
             data["controller"] = dict(ctrl)
             m = summary(_run(data))
             sat = "/".join(f"{m[f'saturated_{c}']:.2f}" for c in ("x", "y", "psi"))
@@ -92,7 +90,7 @@ def sensors_against_gains() -> None:
                 for c, lim in zip(("x", "y", "psi"), LIMITS, strict=True)
             )
             print(
-                f"   {sensors:15s} {label:13s} {sat:>17s} {var:>20s} "
+                f"   {profile:15s} {label:13s} {sat:>17s} {var:>20s} "
                 f"{m['command_peak_ratio']:12.3g}  {m['verdict']}"
             )
 

@@ -39,8 +39,8 @@ def test_each_scenario_config_loads_under_the_realistic_loop(vehicle, scenario):
     spec = parse_campaign({**data, "campaign": {"controllers": ["pid"], "samples": 3}})
     cfg = parse_config(spec.controller_config("pid", spec.base))
     assert cfg.vehicle.preset == vehicle
-    assert cfg.loop.profile == "realistic"
-    assert cfg.simulation.duration == 20.0
+    assert cfg.loop.profile == VEHICLES[vehicle].profile
+    assert cfg.simulation.duration == 20.0 * VEHICLES[vehicle].time_scale
     assert set(spec.uncertainty) >= {"initial_x", "initial_y", "initial_heading_deg"}
 
 
@@ -52,7 +52,7 @@ def test_each_scenario_config_loads_under_the_ideal_loop(vehicle, scenario):
     cfg = parse_config(spec.controller_config("pid", spec.base))
     assert cfg.vehicle.preset == vehicle
     assert cfg.loop.profile == "ideal"
-    assert cfg.simulation.duration == 20.0
+    assert cfg.simulation.duration == 20.0 * VEHICLES[vehicle].time_scale
     assert set(spec.uncertainty) >= {"initial_x", "initial_y", "initial_heading_deg"}
 
 
@@ -61,17 +61,38 @@ def test_paths_scale_to_the_vehicle():
     cs2 = scenario_config(sine, VEHICLES["cybership2"], realistic=False)
     paper = scenario_config(sine, VEHICLES["paper"], realistic=False)
     assert paper["reference"] == {"kind": "sine", "speed": 1.0, "amplitude": 4.0, "period": 7.0}
-    # CyberShip II: lengths and speeds x 0.3, times kept
-    assert cs2["reference"]["speed"] == pytest.approx(0.3)
+    assert "metrics" not in paper  # the defaults: t0 = 10 s, a 0.1 m band
+    # CyberShip II: lengths x L = 0.3, times x T = 2, speeds x L / T = 0.15
+    assert cs2["reference"]["speed"] == pytest.approx(0.15)
     assert cs2["reference"]["amplitude"] == pytest.approx(1.2)
-    assert cs2["reference"]["period"] == 7.0
+    assert cs2["reference"]["period"] == pytest.approx(14.0)
+    assert cs2["simulation"]["duration"] == pytest.approx(180.0)
+    assert cs2["metrics"]["t0"] == pytest.approx(20.0)
+    assert cs2["metrics"]["settling_band"] == pytest.approx([0.03, 0.03, 2.0])
+    assert cs2["metrics"]["max_peak_error"] == pytest.approx(0.6)
     assert cs2["initial"]["position"] == pytest.approx([-0.6, 1.5])
     spread = cs2["uncertainty"]["initial_x"]
     assert (spread["low"], spread["high"]) == pytest.approx((-0.9, -0.3))
     waves = next(s for s in SCENARIOS if s.name == "current-waves")
     cw = scenario_config(waves, VEHICLES["cybership2"], realistic=False)
-    assert cw["current"]["speed"] == pytest.approx(0.09)
+    assert cw["current"]["speed"] == pytest.approx(0.045)  # a speed: x L / T
     assert cw["waves"]["significant_height"] == 0.05
+    dropout = next(s for s in SCENARIOS if s.name == "dropout")
+    cd = scenario_config(dropout, VEHICLES["cybership2"], duration=20.0)
+    assert np.allclose(cd["measurement"]["pose"]["outages"], [[24.0, 28.0]])  # x T
+    assert cd["loop"] == {"profile": "basin"}
+    cfg = parse_config({k: v for k, v in cd.items() if k != "uncertainty"})
+    assert cfg.metrics.t0 == pytest.approx(20.0) and cfg.simulation.duration == 40.0
+    assert cfg.measurement.pose.rate == 50.0  # the basin's motion capture
+    # the figure-8's period is a time; the thruster lag is the hardware's, not scaled
+    f8 = next(s for s in SCENARIOS if s.name == "figure8")
+    assert scenario_config(f8, VEHICLES["cybership2"])["reference"]["period"] == 180.0
+    lag = next(s for s in SCENARIOS if s.name == "thruster-lag")
+    assert scenario_config(lag, VEHICLES["cybership2"])["actuators"]["time_constant"] == [
+        0.2,
+        0.2,
+        0.2,
+    ]
     lag = next(s for s in SCENARIOS if s.name == "thruster-lag")
     assert scenario_config(lag, VEHICLES["paper"], realistic=False)["actuators"] == {
         "time_constant": [0.2, 0.2, 0.2],

@@ -81,7 +81,7 @@ def test_objective_mean_or_quantile_and_keys_validated_by_name():
     for bad, msg in (
         ({"objective": "median"}, r"^tune\.objective: expected \"mean\" or \"qNN\""),
         ({"objective": "q100"}, r"^tune\.objective"),
-        ({"profile": "fast"}, r"^tune\.profile: expected one of 'ideal', 'realistic'"),
+        ({"profile": "fast"}, r"^tune\.profile: expected one of 'ideal', 'realistic', 'basin'"),
         ({"max_command_ratio": 0}, r"^tune\.max_command_ratio: expected a positive number"),
         ({"max_saturated_time": 1.5}, r"^tune\.max_saturated_time: a fraction"),
         ({"trials_per_dimension": 0}, r"^tune\.trials_per_dimension: expected a positive"),

@@ -67,21 +67,27 @@ def test_cybership2_suite_limits_prints_what_the_paths_ask_and_the_sensors_allow
     rows = {}
     for line in out.stdout.splitlines():
         parts = line.split()
-        if len(parts) == 5 and re.fullmatch(r"0\.\d+", parts[0]):
+        if len(parts) == 5 and re.fullmatch(r"\d\.\d+", parts[0]):
             rows[(float(parts[0]), parts[1])] = [float(v) for v in parts[2:]]
-    assert len(rows) == 15  # 3 scales x 5 paths
-    # the lawnmower's turns ask more sway force and yaw moment than CyberShip II has
-    sway, yaw = rows[(0.3, "lawnmower")][1], rows[(0.3, "lawnmower")][2]
+    assert len(rows) == 24  # 4 time scales x 6 paths
+    # on the paper AUV's time axis the lawnmower's turns ask more sway force and yaw moment
+    # than CyberShip II has; on the suite's (T = 2) no path asks more sway than 1.5 N
+    sway, yaw = rows[(1.0, "lawnmower")][1], rows[(1.0, "lawnmower")][2]
     assert sway > 1.5 and yaw > 1.5
-    # shrinking the paths lowers the sway the sine asks, but not below a half of it
-    assert 0.5 * rows[(0.3, "sine")][1] < rows[(0.15, "sine")][1] < rows[(0.3, "sine")][1]
+    assert all(rows[(2.0, p)][1] < 1.5 for (t, p) in rows if t == 2.0)
+    # a slower time axis asks less of every channel on every path
+    for (t, p), need in rows.items():
+        if t > 1.0:
+            slower = rows[(t, p)]
+            faster = rows[(max(s for s, q in rows if q == p and s < t), p)]
+            assert all(a < b for a, b in zip(slower, faster, strict=True)), (t, p, need)
     verdicts = {
         (line[:18].strip(), line[18:32].strip()): line.split("  ")[-1].strip()
         for line in out.stdout.splitlines()
-        if line.startswith("   realistic") or line.startswith("   motion capture")
+        if line.startswith("   realistic") or line.startswith("   basin")
     }
     assert len(verdicts) == 12
-    # every realistic-sensor run is saturated beyond half of it; with motion capture PID at
-    # 0.1 times its gains tracks
+    # every realistic-sensor run is saturated beyond half of it; under the basin's motion
+    # capture every controller tracks, PID even at its default gains
     assert all(v.startswith("saturated") for (s, _), v in verdicts.items() if s == "realistic")
-    assert verdicts[("motion capture", "pid x0.1")] == "tracked"
+    assert all(v == "tracked" for (s, _), v in verdicts.items() if s == "basin")

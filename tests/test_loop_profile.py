@@ -48,6 +48,30 @@ def test_realistic_resolves_to_the_documented_values():
     assert sc.environment.actuators.time_constant.tolist() == [0.1, 0.1, 0.1]
 
 
+def test_basin_resolves_to_motion_capture_and_the_realistic_thrusters():
+    cfg = parse_config({**SHORT, "loop": {"profile": "basin"}, "vehicle": {"preset": "cybership2"}})
+    assert cfg.controller.options["sample_time"] == 0.05
+    pose, vel = cfg.measurement.pose, cfg.measurement.velocity
+    assert (pose.rate, pose.delay) == (50.0, 0.02)
+    assert pose.noise_std == [0.002, 0.002, math.radians(0.1)]
+    assert (vel.rate, vel.delay) == (50.0, 0.02)
+    assert vel.noise_std == [0.005, 0.005, math.radians(0.5)]
+    # the thrusters are the realistic profile's, from CyberShip II's limits (2, 1.5, 1.5)
+    assert cfg.actuators.time_constant == [0.1, 0.1, 0.1]
+    assert cfg.actuators.rate_limit == pytest.approx([20.0, 15.0, 15.0])
+    assert cfg.simulation.name.endswith("+basin")
+    # a key the config writes keeps its value
+    given = parse_config(
+        {**SHORT, "loop": {"profile": "basin"}, "measurement": {"pose": {"rate": 25.0}}}
+    )
+    assert given.measurement.pose.rate == 25.0 and given.measurement.pose.delay == 0.02
+    prof = loop_profile("basin", auvtrack.vehicles.cybership2())
+    sc = build(cfg)
+    assert prof.name == "basin" and prof.sample_time == sc.controller.sample_time
+    assert prof.measurement.describe() == sc.measurement.describe()
+    assert prof.actuators.rate_limit.tolist() == sc.environment.actuators.rate_limit.tolist()
+
+
 def test_realistic_fills_the_thrusters_from_the_vehicle():
     cfg = _realistic(vehicle={"preset": "cybership2"})
     assert cfg.actuators.rate_limit == pytest.approx([20.0, 15.0, 15.0])

@@ -2,10 +2,12 @@
 
 A scenario is a config fragment written for the paper AUV (Section 4: 1 m/s, a 4 m sine of
 period 7 s, 90 s); each vehicle flies it scaled to what it can fly (:class:`BenchVehicle`).
-Scaling keeps the time axis and multiplies every length and speed by the vehicle's
-``scale``: the path keeps its headings and its timing, and its speeds and accelerations
-shrink with the vehicle (CyberShip II holds about 0.58 m/s with its 2 N surge limit,
-examples/cybership2_*.toml; at scale 0.3 it flies the paper path at 0.3 m/s).
+Scaling multiplies every length by the vehicle's ``scale`` L and every time by its
+``time_scale`` T, so every speed by L / T, every acceleration by L / T^2 and every turn
+rate by 1 / T: the path keeps its shape and its headings. The run, its IAE start t0 and a
+scenario's outage windows stretch by T, and the metrics' lengths (settling band, peak
+error bound) shrink by L. CyberShip II (2 N surge, 1.5 N sway, 1.5 N m yaw) flies at L = 0.3
+and T = 2 (:data:`VEHICLES`; why: docs/benchmark.md).
 
 Any change to a scenario, a vehicle or the protocol's sizes that changes a number is a new
 :data:`SUITE_VERSION`, and the version of each vehicle half it changes
@@ -13,8 +15,9 @@ Any change to a scenario, a vehicle or the protocol's sizes that changes a numbe
 two versions never mix, and a resumed bench of a newer suite keeps the rows of a half
 that did not change and runs a changed half again (:mod:`.runner`).
 
-Every scenario runs under the realistic loop (:data:`REALISTIC_LOOP`, ``[loop] profile =
-"realistic"``). :func:`loop_available` says whether the config schema has the loop; an
+Every scenario runs under its vehicle's loop profile (:attr:`BenchVehicle.profile`:
+``"realistic"`` for the paper AUV, ``"basin"``, motion capture in a model basin, for
+CyberShip II). :func:`loop_available` says whether the config schema has the loop; an
 auvtrack without it runs the ideal loop and leaves the dropout scenario, which needs
 ``[measurement.pose] outages``, out with its reason (:func:`scenarios`).
 """
@@ -25,6 +28,9 @@ import copy
 from dataclasses import dataclass, field
 
 from ..config import Config
+from ..config.loading import DEFAULT_T0
+from ..metrics.options import SETTLING_BAND
+from ..metrics.rules import MAX_PEAK_ERROR
 
 __all__ = [
     "SUITE_VERSION",
@@ -32,15 +38,16 @@ __all__ = [
     "BenchScenario",
     "VEHICLES",
     "SCENARIOS",
-    "REALISTIC_LOOP",
     "loop_available",
     "scenarios",
     "scenario_config",
     "training_config",
 ]
 
-SUITE_VERSION = "2026.2"
-"""The version of the suite: its scenarios, vehicles and protocol sizes. 2026.2: the tuning
+SUITE_VERSION = "2026.3"
+"""The version of the suite: its scenarios, vehicles and protocol sizes. 2026.3: CyberShip
+II's half flies on its own time axis (T = 2) under motion-capture sensors (``"basin"``), its
+metrics' lengths scaled (the paper AUV's half is unchanged, 2026.2). 2026.2: the tuning
 budget is trials per searched option over several sampler seeds (was 30 trials, one seed),
 and the tuner's chattering bound is measured after t0 (was over the whole run). Each
 vehicle's half also carries the version in which it last changed
@@ -49,14 +56,14 @@ vehicle's half also carries the version in which it last changed
 
 @dataclass(frozen=True)
 class BenchVehicle:
-    """A vehicle of the suite: its preset, the scale of every path and the sea it meets.
+    """A vehicle of the suite: its preset, the scales of every path, its loop and its sea.
 
     Parameters
     ----------
     name : str
         Its name in the results (also its ``vehicle.preset``).
     scale : float
-        Factor on every length and speed of a scenario (times are kept).
+        L, the factor on every length of a scenario (speeds: L / T).
     waves : dict
         ``[waves]`` of the current-and-waves scenario, sized for the hull.
     rate_limit : list of float
@@ -65,6 +72,12 @@ class BenchVehicle:
     version : str
         The suite version in which this vehicle's half last changed: its rows are keyed by
         it, so they are kept while it does not change.
+    time_scale : float
+        T, the factor on every time of a scenario: the run's duration, its IAE start t0, a
+        reference's period, an outage window (speeds: L / T). Default 1.
+    profile : str
+        The ``[loop] profile`` its scenarios run under (``auvtrack.measurement``).
+        Default "realistic".
     """
 
     name: str
@@ -72,6 +85,8 @@ class BenchVehicle:
     waves: dict
     rate_limit: list
     version: str
+    time_scale: float = 1.0
+    profile: str = "realistic"
 
 
 VEHICLES: dict[str, BenchVehicle] = {
@@ -94,7 +109,15 @@ VEHICLES: dict[str, BenchVehicle] = {
             "gain": [2.0, 2.0, 0.2],
         },
         [5.0, 3.75, 3.75],
-        version="2026.2",
+        version="2026.3",
+        # T = 2: with the limits lifted PID asked up to 3.61 N of sway and 3.31 N m of yaw
+        # (the lawnmower) at T = 1 against limits of 1.5 and 1.5; at T = 2 every path asks
+        # at most 1.34 N of sway, and the lawnmower 1.66 N m of yaw where the reference's
+        # turn rate steps at each turn's entry (examples/cybership2_suite_limits.py)
+        time_scale=2.0,
+        # a 1:70 model is run in a basin under motion capture, not under USBL/DVL; under
+        # the latter no trial of any controller stayed below the tuner's saturation bound
+        profile="basin",
     ),
 }
 """The suite's vehicles: the paper AUV and CyberShip II (``vehicles/presets.py``)."""
@@ -113,12 +136,16 @@ class BenchScenario:
     fragment : dict
         Config tables (``[reference]``, ``[current]``, ``[actuators]``...), for the paper AUV.
     lengths : tuple of str
-        Dotted keys of the fragment that are lengths or speeds (scaled by the vehicle).
+        Dotted keys of the fragment that are lengths (scaled by the vehicle's L).
     uncertainty : dict
         Extra ``[uncertainty]`` of this scenario (beside the suite's initial-state spread).
     needs : str
         What this version of auvtrack must have to run it ("" = nothing; "loop" = the
         realistic loop's measurement model).
+    speeds : tuple of str
+        Dotted keys that are speeds (scaled by L / T).
+    times : tuple of str
+        Dotted keys that are times or time windows (scaled by T).
     """
 
     name: str
@@ -127,10 +154,14 @@ class BenchScenario:
     lengths: tuple = ()
     uncertainty: dict = field(default_factory=dict)
     needs: str = ""
+    speeds: tuple = ()
+    times: tuple = ()
 
 
 _SINE = {"kind": "sine", "speed": 1.0, "amplitude": 4.0, "period": 7.0}
-_SINE_LENGTHS = ("reference.speed", "reference.amplitude")
+_SINE_LENGTHS = ("reference.amplitude",)
+_SINE_SPEEDS = ("reference.speed",)
+_SINE_TIMES = ("reference.period",)  # y = A sin(t / period): a time constant
 
 SCENARIOS: tuple[BenchScenario, ...] = (
     BenchScenario(
@@ -138,18 +169,22 @@ SCENARIOS: tuple[BenchScenario, ...] = (
         "the paper's path y = 4 sin(x / 7) at 1 m/s (Section 4)",
         {"reference": dict(_SINE)},
         _SINE_LENGTHS,
+        speeds=_SINE_SPEEDS,
+        times=_SINE_TIMES,
     ),
     BenchScenario(
         "circle",
         "a circle of radius 10 m at 1 m/s",
         {"reference": {"kind": "circle", "radius": 10.0, "speed": 1.0}},
-        ("reference.radius", "reference.speed"),
+        ("reference.radius",),
+        speeds=("reference.speed",),
     ),
     BenchScenario(
         "figure8",
         "a Gerono figure-8, 12 m half-length, one figure in 90 s",
         {"reference": {"kind": "figure8", "size": 12.0, "period": 90.0}},
         ("reference.size",),
+        times=("reference.period",),
     ),
     BenchScenario(
         "lawnmower",
@@ -164,7 +199,8 @@ SCENARIOS: tuple[BenchScenario, ...] = (
                 "lines": 3,
             }
         },
-        ("reference.line_length", "reference.spacing", "reference.turn_radius", "reference.speed"),
+        ("reference.line_length", "reference.spacing", "reference.turn_radius"),
+        speeds=("reference.speed",),
     ),
     BenchScenario(
         "waypoints",
@@ -176,7 +212,8 @@ SCENARIOS: tuple[BenchScenario, ...] = (
                 "speed": 0.8,
             }
         },
-        ("reference.waypoints", "reference.speed"),
+        ("reference.waypoints",),
+        speeds=("reference.speed",),
     ),
     BenchScenario(
         # the step: a 90-degree corner, the sharpest change the waypoint reference gives (its
@@ -191,7 +228,8 @@ SCENARIOS: tuple[BenchScenario, ...] = (
                 "speed": 1.0,
             }
         },
-        ("reference.waypoints", "reference.speed"),
+        ("reference.waypoints",),
+        speeds=("reference.speed",),
     ),
     BenchScenario(
         "current-waves",
@@ -201,7 +239,9 @@ SCENARIOS: tuple[BenchScenario, ...] = (
             "current": {"speed": 0.3, "direction_deg": 90.0},
             "waves": {},  # the vehicle's sea (BenchVehicle.waves)
         },
-        (*_SINE_LENGTHS, "current.speed"),
+        _SINE_LENGTHS,
+        speeds=(*_SINE_SPEEDS, "current.speed"),
+        times=_SINE_TIMES,
     ),
     BenchScenario(
         "model-error",
@@ -213,6 +253,8 @@ SCENARIOS: tuple[BenchScenario, ...] = (
             "mass_scale": {"dist": "uniform", "low": 0.8, "high": 1.2},
             "damping_scale": {"dist": "uniform", "low": 0.8, "high": 1.2},
         },
+        speeds=_SINE_SPEEDS,
+        times=_SINE_TIMES,
     ),
     BenchScenario(
         "dropout",
@@ -224,24 +266,26 @@ SCENARIOS: tuple[BenchScenario, ...] = (
         },
         _SINE_LENGTHS,
         needs="loop",
+        speeds=_SINE_SPEEDS,
+        times=(*_SINE_TIMES, "measurement.pose.outages"),
     ),
     BenchScenario(
         "thruster-lag",
         "the paper's path with a 0.2 s first-order thrust lag and a rate limit of 2.5 tau_max/s",
         {
             "reference": dict(_SINE),
+            # a thruster's lag is the hardware's, not the path's: not scaled by T
             "actuators": {"time_constant": [0.2, 0.2, 0.2]},  # rate_limit: the vehicle's
         },
         _SINE_LENGTHS,
+        speeds=_SINE_SPEEDS,
+        times=_SINE_TIMES,
     ),
 )
 """Every scenario of :data:`SUITE_VERSION`, in leaderboard order."""
 
-REALISTIC_LOOP = {"loop": {"profile": "realistic"}}
-"""The loop every scenario runs under once auvtrack has it (issue 16 §1)."""
-
 DURATION = 90.0
-"""Simulated time of a full-size run [s], the paper's."""
+"""Simulated time of a full-size run [s], the paper's (for the paper AUV: times T times it)."""
 
 INITIAL = {"position": [-2.0, 5.0], "heading_deg": -22.5}
 """The paper's initial state (Section 4), for the paper AUV; scaled like the paths."""
@@ -302,6 +346,20 @@ def _merge(base: dict, extra: dict) -> dict:
     return out
 
 
+def _metrics(vehicle: BenchVehicle) -> dict:
+    """``[metrics]`` of a vehicle whose scales are not 1: its IAE start t0 stretched by T, the
+    settling band's and the peak-error bound's lengths shrunk by L (the paper AUV's half
+    writes none: its values are the defaults)."""
+    out: dict = {}
+    if vehicle.time_scale != 1.0:
+        out["t0"] = DEFAULT_T0 * vehicle.time_scale
+    if vehicle.scale != 1.0:
+        x, y, psi_deg = SETTLING_BAND
+        out["settling_band"] = [x * vehicle.scale, y * vehicle.scale, psi_deg]
+        out["max_peak_error"] = MAX_PEAK_ERROR * vehicle.scale
+    return out
+
+
 def _spread(vehicle: BenchVehicle) -> dict:
     out = {}
     for name, (lo, hi) in SPREAD.items():
@@ -320,18 +378,25 @@ def scenario_config(
     """The campaign data of one scenario on one vehicle (without ``[campaign]``).
 
     A run config (``[simulation]``, ``[vehicle]``, ``[initial]``, the fragment scaled to
-    the vehicle, the realistic loop when auvtrack has it) plus ``[uncertainty]``.
+    the vehicle, the vehicle's loop profile when auvtrack has the loop) plus
+    ``[uncertainty]``. ``duration`` is the paper AUV's: the run lasts ``duration`` times the
+    vehicle's T. ``realistic=False`` runs the ideal loop.
     """
     loop = loop_available() if realistic is None else realistic
     frag = copy.deepcopy(scenario.fragment)
-    for key in scenario.lengths:
-        _set(frag, key, vehicle.scale)
+    for keys, factor in (
+        (scenario.lengths, vehicle.scale),
+        (scenario.speeds, vehicle.scale / vehicle.time_scale),
+        (scenario.times, vehicle.time_scale),
+    ):
+        for key in keys:
+            _set(frag, key, factor)
     if "waves" in frag:
         frag["waves"] = {**vehicle.waves, **frag["waves"]}
     if "actuators" in frag:
         frag["actuators"].setdefault("rate_limit", list(vehicle.rate_limit))
     data = {
-        "simulation": {"duration": float(duration)},
+        "simulation": {"duration": float(duration) * vehicle.time_scale},
         "vehicle": {"preset": vehicle.name},
         "initial": {
             "position": _scaled(INITIAL["position"], vehicle.scale),
@@ -339,8 +404,10 @@ def scenario_config(
         },
     }
     data = _merge(data, frag)
+    if _metrics(vehicle):
+        data["metrics"] = _metrics(vehicle)
     if loop:
-        data = _merge(data, REALISTIC_LOOP)
+        data = _merge(data, {"loop": {"profile": vehicle.profile}})
     data["uncertainty"] = {**_spread(vehicle), **copy.deepcopy(scenario.uncertainty)}
     return data
 

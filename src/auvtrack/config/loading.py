@@ -231,7 +231,7 @@ def _default_name(cfg: Config, presets: dict | None = None) -> str:
             ("current", current_acts(cfg.current)),  # a calm one with a direction: none
             ("waves", cfg.waves.enabled),
             ("disturbance", cfg.disturbance.enabled),
-            ("realistic", cfg.loop.profile == "realistic"),
+            (cfg.loop.profile, cfg.loop.profile != "ideal"),  # "realistic", "basin"
         )
         if on
     ]

@@ -5,7 +5,8 @@ the controller measures, :mod:`auvtrack.measurement`), and the profile's fill.
 values of :mod:`auvtrack.measurement.profile`: ``[controller] sample_time``, both
 measurement groups and ``[actuators] time_constant`` / ``rate_limit`` (the latter from the
 vehicle's resolved ``tau_max``). A key the config writes keeps its value, and the resolved
-config lists every value the profile filled. ``"ideal"`` (the default) fills nothing.
+config lists every value the profile filled. ``"basin"`` fills the same keys with the values
+of a model in a model basin (motion capture). ``"ideal"`` (the default) fills nothing.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import numpy as np
 from pydantic import Field, field_validator
 
 from ..controllers.options import Option, Options
-from ..measurement import PROFILES, REALISTIC, ChannelGroup, Measurement, realistic_actuators
+from ..measurement import PROFILE_VALUES, PROFILES, ChannelGroup, Measurement, realistic_actuators
 from .declared import Declared, declared
 from .fields import _length, _Section
 
@@ -36,7 +37,8 @@ LOOP = Options(
         "ideal",
         choices=PROFILES,
         doc='"ideal": the paper\'s loop; "realistic": cited sensor rates, delays, noise '
-        "and thruster lag fill the keys not given (docs: A realistic loop)",
+        'and thruster lag of a vehicle at sea fill the keys not given; "basin": the same '
+        "for a model in a model basin under motion capture (docs: A realistic loop)",
     ),
 )
 """The keys of ``[loop]``."""
@@ -133,10 +135,11 @@ def apply_profile(cfg: Any, controller_options: dict, has_sample_time: bool):
     module docstring); unchanged for ``"ideal"``."""
     if cfg.loop.profile == "ideal":
         return cfg, controller_options
+    values = PROFILE_VALUES[cfg.loop.profile]
     opts = dict(controller_options)
     if has_sample_time:
-        opts.setdefault("sample_time", REALISTIC["controller"]["sample_time"])
-    meas = REALISTIC["measurement"]
+        opts.setdefault("sample_time", values["controller"]["sample_time"])
+    meas = values["measurement"]
     measurement = MeasurementConfig(
         pose=_fill(cfg.measurement.pose, meas["pose"]),
         velocity=_fill(cfg.measurement.velocity, meas["velocity"]),

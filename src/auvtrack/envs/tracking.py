@@ -182,10 +182,10 @@ class TrackingEnv(gym.Env):
         What the policy measures (:class:`auvtrack.measurement.Measurement`, or a dict
         of its ``pose`` and ``velocity`` groups, the config's ``[measurement.pose]``,
         ``[measurement.velocity]``); default None, the true state.
-    loop_profile : {"ideal", "realistic"}
-        The config's ``[loop] profile``: ``"realistic"`` fills ``measurement`` when it
-        is None and the actuator dynamics of an environment (the nominal one and each
-        drawn one) that has none, with the cited values of
+    loop_profile : {"ideal", "realistic", "basin"}
+        The config's ``[loop] profile``: ``"realistic"`` or ``"basin"`` fills
+        ``measurement`` when it is None and the actuator dynamics of an environment (the
+        nominal one and each drawn one) that has none, with the cited values of
         :mod:`auvtrack.measurement.profile`; its 20 Hz controller is the default
         ``control_period``. Default "ideal".
     current : OceanCurrent, optional

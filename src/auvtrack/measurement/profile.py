@@ -1,5 +1,6 @@
-"""Named loop profiles: ``"ideal"`` (today's loop) and ``"realistic"`` (a cited sensor and
-thruster set), for the config's ``[loop] profile`` and for Python (:func:`loop_profile`).
+"""Named loop profiles: ``"ideal"`` (today's loop), ``"realistic"`` (a cited sensor and
+thruster set of a vehicle at sea) and ``"basin"`` (a model-scale vessel in a model basin, under
+motion capture), for the config's ``[loop] profile`` and for Python (:func:`loop_profile`).
 
 The realistic values and where each comes from (docs/vehicles-and-environment.md, "A
 realistic loop", has the same table):
@@ -29,6 +30,22 @@ realistic loop", has the same table):
   tracking of the paper's path for every controller (measured). Rate limit tau_max / T
   per DOF (full thrust from rest in one time constant): library choice; 0 (none) where
   tau_max is 0.
+
+The basin values (:data:`BASIN`: a model such as CyberShip II, 1:70, in a basin whose
+position and heading come from an optical motion-capture system; NTNU's Marine Cybernetics
+Laboratory, where CyberShip II is run, has a Qualisys system, *Marine cybernetics laboratory
+handbook*, NTNU Department of Marine Technology, 2016, section 1.1.1):
+
+- controller at 20 Hz, thrusters as in ``"realistic"``: the same library choices, so that
+  the two profiles differ in their sensors only.
+- pose at 50 Hz, std 2 mm, 2 mm, 0.1 deg, delay 0.02 s, white: a Qualisys system measured
+  6-7 ms of real-time latency at 200 Hz (ETH Zurich's test, qualisys.com news, "Real-time
+  latency tests of a Qualisys system"); 20 ms allows for the radio link to the model and its
+  computer (library choice); 50 Hz, 2 mm and 0.1 deg are library choices, a few times the
+  sub-millimetre noise of a still Qualisys marker (Jensenius et al., "A study of the
+  noise-level in two infrared marker-based motion capture systems", SMC 2012).
+- velocity at 50 Hz, std 5 mm/s, 5 mm/s, 0.5 deg/s, delay 0.02 s, white: the pose
+  differenced and filtered on board; library choice (2 mm over 20 ms, smoothed).
 """
 
 from __future__ import annotations
@@ -44,7 +61,9 @@ from ..actuators import ActuatorDynamics
 from .model import ChannelGroup, Measurement
 
 __all__ = [
+    "BASIN",
     "PROFILES",
+    "PROFILE_VALUES",
     "REALISTIC",
     "THRUSTER_TIME_CONSTANT",
     "LoopProfile",
@@ -52,7 +71,7 @@ __all__ = [
     "realistic_actuators",
 ]
 
-PROFILES = ("ideal", "realistic")
+PROFILES = ("ideal", "realistic", "basin")
 """The names ``[loop] profile`` accepts."""
 
 THRUSTER_TIME_CONSTANT = 0.1
@@ -85,6 +104,35 @@ REALISTIC: dict[str, Any] = {
 }
 """The values ``"realistic"`` fills, by section and key (the thrusters depend on the
 vehicle: :func:`realistic_actuators`)."""
+
+BASIN: dict[str, Any] = {
+    # 20 Hz control, as "realistic": the two profiles differ in their sensors only
+    "controller": {"sample_time": 0.05},
+    "measurement": {
+        "pose": {
+            "rate": 50.0,  # motion capture; library choice
+            "delay": 0.02,  # 6-7 ms Qualisys latency (ETH test) plus the radio link
+            # a few times a still Qualisys marker's sub-millimetre noise; library choice
+            "noise_std": [0.002, 0.002, math.radians(0.1)],
+            "correlation_time": 0.0,
+            "dropout_probability": 0.0,
+            "outages": [],
+        },
+        "velocity": {
+            "rate": 50.0,  # the pose differenced and filtered on board; library choice
+            "delay": 0.02,
+            "noise_std": [0.005, 0.005, math.radians(0.5)],
+            "correlation_time": 0.0,
+            "dropout_probability": 0.0,
+            "outages": [],
+        },
+    },
+}
+"""The values ``"basin"`` fills: a model in a model basin under motion capture (the
+thrusters as ``"realistic"``: :func:`realistic_actuators`)."""
+
+PROFILE_VALUES: dict[str, dict[str, Any]] = {"realistic": REALISTIC, "basin": BASIN}
+"""The values each profile but ``"ideal"`` fills, by profile name."""
 
 
 def realistic_actuators(tau_max) -> dict:
@@ -129,11 +177,12 @@ def loop_profile(name: str, vehicle) -> LoopProfile:
         raise ConfigError(f"loop.profile: expected one of {list(PROFILES)}, got {name!r}")
     if name == "ideal":
         return LoopProfile("ideal", None, None, None)
-    meas = REALISTIC["measurement"]
+    values = PROFILE_VALUES[name]
+    meas = values["measurement"]
     act = realistic_actuators(vehicle.tau_max)
     return LoopProfile(
-        "realistic",
-        REALISTIC["controller"]["sample_time"],
+        name,
+        values["controller"]["sample_time"],
         Measurement(pose=ChannelGroup(**meas["pose"]), velocity=ChannelGroup(**meas["velocity"])),
         ActuatorDynamics(
             time_constant=np.asarray(act["time_constant"], dtype=float),

@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..._validation import ConfigError
+from ...measurement import PROFILES as MEASUREMENT_PROFILES
 from ..spec import check_samples
 
 __all__ = [
@@ -51,7 +52,7 @@ __all__ = [
     "trial_cost",
 ]
 
-PROFILES = ("ideal", "realistic")
+PROFILES = MEASUREMENT_PROFILES
 """The loop profiles a study can be run under (``[loop] profile`` of the run config)."""
 
 TUNE_KEYS = (
