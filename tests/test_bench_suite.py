@@ -100,6 +100,29 @@ def test_paths_scale_to_the_vehicle():
     }
 
 
+@pytest.mark.slow
+def test_each_vehicles_peak_command_bound_is_twice_what_its_tracking_default_gains_ask():
+    # the tuner's default bound (20) and CyberShip II's (360) follow one rule: twice the
+    # largest command_peak_ratio of the library's default gains that track the vehicle's
+    # training run (its nominal sample: the offset start, no model error)
+    from auvtrack import simulate
+    from auvtrack.campaign.tuning.settings import TuneSettings
+    from auvtrack.config import build_scenario
+    from auvtrack.metrics import summary
+
+    for name, vehicle in VEHICLES.items():
+        base = {k: v for k, v in training_config(vehicle).items() if k != "uncertainty"}
+        peaks = {}
+        for kind in ("proposed", "b-orl", "l-orl", "pid", "backstepping", "smc"):
+            cfg = parse_config({**base, "controller": {"kind": kind}})
+            m = summary(simulate(build_scenario(cfg)), cfg.metrics.t0)
+            if m["verdict"] == "tracked":
+                peaks[kind] = m["command_peak_ratio"]
+        assert {"pid", "backstepping", "smc", "proposed"} <= set(peaks), (name, peaks)
+        bound = vehicle.tune.get("max_command_ratio", TuneSettings().max_command_ratio)
+        assert bound == pytest.approx(2 * max(peaks.values()), rel=0.05), (name, peaks)
+
+
 def test_model_error_is_20_percent_on_mass_and_damping_and_is_the_training_set():
     data = training_config(VEHICLES["paper"], realistic=False)
     assert data["uncertainty"]["mass_scale"] == {"dist": "uniform", "low": 0.8, "high": 1.2}

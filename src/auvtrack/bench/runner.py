@@ -310,7 +310,7 @@ def _read_tuned(out: Path) -> dict:
 def _tune_data(vehicle, label: str, size: BenchSize) -> dict:
     data = _training(VEHICLES[vehicle], duration=size.duration)
     data["campaign"] = {"controllers": [label], "seed": size.seed}
-    data["tune"] = {"samples": size.train_samples, "seed": size.seed}
+    data["tune"] = {**VEHICLES[vehicle].tune, "samples": size.train_samples, "seed": size.seed}
     return data
 
 

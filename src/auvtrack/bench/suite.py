@@ -78,6 +78,9 @@ class BenchVehicle:
     profile : str
         The ``[loop] profile`` its scenarios run under (``auvtrack.measurement``).
         Default "realistic".
+    tune : dict
+        ``[tune]`` keys of its studies beside the protocol's sizes; default none (the
+        tuner's defaults).
     """
 
     name: str
@@ -87,6 +90,7 @@ class BenchVehicle:
     version: str
     time_scale: float = 1.0
     profile: str = "realistic"
+    tune: dict = field(default_factory=dict)
 
 
 VEHICLES: dict[str, BenchVehicle] = {
@@ -118,6 +122,12 @@ VEHICLES: dict[str, BenchVehicle] = {
         # a 1:70 model is run in a basin under motion capture, not under USBL/DVL; under
         # the latter no trial of any controller stayed below the tuner's saturation bound
         profile="basin",
+        # the tuner's peak-command bound by the rule of its default 20 (twice the most the
+        # library's default gains that track ask on the vehicle's training run, its offset
+        # start included): on the paper AUV 2 x 10.3 (backstepping), here 2 x 181 (PID; its
+        # 1.5 N of sway against a 1.5 m offset start). With 20, all 270 B-ORL trials broke
+        # it, the best of them nothing else (tests/test_bench_suite.py measures the rule)
+        tune={"max_command_ratio": 360.0},
     ),
 }
 """The suite's vehicles: the paper AUV and CyberShip II (``vehicles/presets.py``)."""
