@@ -216,7 +216,12 @@ def _blocks(result, board: dict, heatmap: Path) -> list[tuple]:
                 "same signature) subtracted; best of 5.",
                 "Loop: "
                 + (
-                    "realistic profile."
+                    "; ".join(
+                        f"{v.name} the {v.profile} profile"
+                        for v in VEHICLES.values()
+                        if v.name in size.vehicles
+                    )
+                    + "."
                     if loop_available()
                     else "ideal (the realistic profile of issue 16 §1 is not in this auvtrack yet)."
                 ),
@@ -269,7 +274,9 @@ def _blocks(result, board: dict, heatmap: Path) -> list[tuple]:
             "p",
             "Vehicles: "
             + "; ".join(
-                f"{v.name} (paths x {v.scale:g})"
+                f"{v.name} (lengths x {v.scale:g}, times x {v.time_scale:g}"
+                + "".join(f", tune.{k} = {val:g}" for k, val in v.tune.items())
+                + ")"
                 for v in VEHICLES.values()
                 if v.name in size.vehicles
             )
