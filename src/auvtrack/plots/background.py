@@ -4,8 +4,9 @@
 paper run, against 0.2 s for the compiled loop), on a machine with two cores. So the command
 forks a drawing process before it simulates (:meth:`FigureDrawer.start`); it imports
 matplotlib and draws a throw-away figure (fonts, the mathtext parser) while the caller
-simulates. When the result is handed over (:meth:`FigureDrawer.submit`, pickled through a
-pipe), that process forks once more, and the two draw the figures of
+simulates. When the result is handed over (:meth:`FigureDrawer.submit`: its arrays copied
+into a shared memory file, a few bytes through a pipe, so the caller does not wait for the
+drawing process), that process forks once more, and the two draw the figures of
 :func:`auvtrack.plots.run_figures` between them, each written atomically by
 :func:`auvtrack.plots.save` exactly as the serial drawing writes it; meanwhile the caller
 writes the metrics and the time series. :meth:`FigureDrawer.wait` returns the paths in the
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 import contextlib
 import gc
+import mmap
 import os
 import pickle
 import signal
@@ -59,6 +61,10 @@ drawing processes. A figure not listed weighs :data:`DEFAULT_COST`."""
 
 DEFAULT_COST = 0.3
 
+ALIGN = 64
+"""Byte alignment of each array's data in the shared file (a cache line), so the arrays the
+drawing process maps are aligned as numpy's own are."""
+
 
 class FigureFailed(RuntimeError):
     """One or more figures could not be drawn; the message names each and says why.
@@ -92,6 +98,44 @@ def split(names: list[str], processes: int) -> list[list[int]]:
         loads[k] += COST.get(names[i], DEFAULT_COST)
         shares[k].append(i)
     return [sorted(s) for s in shares]
+
+
+def _shared_file() -> int | None:
+    """A file in memory that the drawing process inherits (its descriptor), for the result's
+    arrays; None where the system has none to give (the result then goes through the pipe)."""
+    try:
+        return os.memfd_create("auvtrack-figures")
+    except (AttributeError, OSError):
+        return None
+
+
+def _write_shared(fd: int, request) -> list[tuple[int, int]]:
+    """Write ``request`` pickled into the file ``fd`` (protocol 5: each array's data out of
+    band, copied once, at an aligned offset); returns (offset, size) of the pickle and of
+    each buffer, what :func:`_read_shared` needs.
+
+    Copying 30 MB into memory takes about 15 ms; sending the same bytes through a pipe
+    blocked the caller until the drawing process, still warming up, had read them all."""
+    buffers: list[pickle.PickleBuffer] = []
+    head = pickle.dumps(request, protocol=5, buffer_callback=buffers.append)
+    layout, offset = [], 0
+    os.ftruncate(fd, 0)  # what an earlier submit wrote is gone
+    for view in [memoryview(head), *(b.raw() for b in buffers)]:
+        layout.append((offset, view.nbytes))
+        done = 0
+        while done < view.nbytes:  # pwrite may write less than asked
+            done += os.pwrite(fd, view[done:], offset + done)
+        offset += -(-view.nbytes // ALIGN) * ALIGN
+    return layout
+
+
+def _read_shared(fd: int, layout: list[tuple[int, int]]):
+    """The request :func:`_write_shared` wrote into ``fd``, its arrays mapped, not copied
+    (a private mapping: writable, a page copied only if written)."""
+    end = max(offset + size for offset, size in layout)
+    view = memoryview(mmap.mmap(fd, end, access=mmap.ACCESS_COPY))
+    (h0, hn), *rest = layout
+    return pickle.loads(view[h0 : h0 + hn], buffers=[view[o : o + n] for o, n in rest])
 
 
 def _warm() -> None:
@@ -133,13 +177,19 @@ def _portable(exc: BaseException) -> object:
         return f"{type(exc).__name__}: {exc}\n{text}"
 
 
-def _serve(conn: Connection, processes: int) -> None:
-    """The drawing process: warm up, wait for (result, folder, prefix), plan, draw, report."""
+def _serve(conn: Connection, processes: int, shared: int | None) -> None:
+    """The drawing process: warm up, wait for (result, folder, prefix), plan, draw, report.
+
+    The request comes as ("shared", layout), its bytes in the file ``shared``
+    (:func:`_write_shared`), or as ("pickled", request) through the pipe."""
     _warm()
     request = conn.recv()
     if request is None:
         return
-    result, out, prefix = request
+    how, what = request
+    if how == "shared" and shared is not None:
+        what = _read_shared(shared, what)
+    result, out, prefix = what
     makers = _run_figure_makers(result)
     names = [name for name, _ in makers]
     shares = split(names, max(1, min(processes, len(names))))
@@ -174,7 +224,9 @@ def _serve(conn: Connection, processes: int) -> None:
     conn.send(("done", sorted(done, key=lambda d: d[0])))
 
 
-def _child(conn: Connection, parent: Connection, processes: int, parent_pid: int) -> None:
+def _child(
+    conn: Connection, parent: Connection, processes: int, parent_pid: int, shared: int | None
+) -> None:
     """The forked drawing process, from its first line to its ``os._exit``."""
     code = 1
     try:
@@ -184,7 +236,7 @@ def _child(conn: Connection, parent: Connection, processes: int, parent_pid: int
         if os.getppid() != parent_pid:  # the parent died before the signal was set
             return
         parent.close()
-        _serve(conn, processes)
+        _serve(conn, processes, shared)
         code = 0
     except BaseException:
         with contextlib.suppress(Exception):  # the error's last line: one line for the caller
@@ -202,9 +254,10 @@ class FigureDrawer:
     removes the temporary file of a figure that was being written, if any.
     """
 
-    def __init__(self, pid: int, conn: Connection):
+    def __init__(self, pid: int, conn: Connection, shared: int | None = None):
         self.pid = pid
         self._conn = conn
+        self._shared = shared  # the file the result's arrays go through, if any
         self._names: list[str] | None = None
         self._helper = 0  # the second drawing process, once the plan says it
         self._out: Path | None = None
@@ -223,6 +276,7 @@ class FigureDrawer:
         if processes is None:
             processes = 2 if len(os.sched_getaffinity(0)) >= 2 else 1
         ours, theirs = Pipe(duplex=True)
+        shared = _shared_file()
         for stream in (sys.stdout, sys.stderr):  # nothing buffered is written twice
             with contextlib.suppress(Exception):
                 stream.flush()
@@ -238,11 +292,13 @@ class FigureDrawer:
             gc.unfreeze()
             ours.close()
             theirs.close()
+            if shared is not None:
+                os.close(shared)
             return None
         if pid == 0:
-            _child(theirs, ours, processes, parent_pid)  # never returns
+            _child(theirs, ours, processes, parent_pid, shared)  # never returns
         theirs.close()
-        return cls(pid, ours)
+        return cls(pid, ours, shared)
 
     def __enter__(self) -> FigureDrawer:
         return self
@@ -256,11 +312,24 @@ class FigureDrawer:
         return self._result is not None
 
     def submit(self, result, out_dir, *, prefix: str = "") -> None:
-        """Hand over ``result``: its figures are drawn into ``out_dir`` from now on."""
+        """Hand over ``result``: its figures are drawn into ``out_dir`` from now on.
+
+        Returns at once (the arrays copied into the shared file, a few bytes sent), not
+        once the drawing process has finished warming up and read them."""
         self._out, self._prefix, self._result = Path(out_dir), prefix, result
         self._out.mkdir(parents=True, exist_ok=True)
+        request = (result, self._out, prefix)
+        message: tuple = ("pickled", request)
+        if self._shared is not None:
+            try:
+                message = ("shared", _write_shared(self._shared, request))
+            except OSError:  # no memory to be had for it: through the pipe, as it can
+                pass
+            finally:  # the drawing process has its own descriptor of the file
+                os.close(self._shared)
+                self._shared = None
         with contextlib.suppress(BrokenPipeError):  # it has died: wait() says how, by name
-            self._conn.send((result, self._out, prefix))
+            self._conn.send(message)
 
     def _planned(self) -> list[str]:
         """The figures the submitted result would get, named here when the drawing process
@@ -336,6 +405,9 @@ class FigureDrawer:
             self.pid = 0
         if not self._finished:
             self._read_plan()
+        if self._shared is not None:  # never submitted
+            os.close(self._shared)
+            self._shared = None
         if not self._conn.closed:
             self._conn.close()
             gc.unfreeze()  # what start() froze, once the processes no longer share pages
