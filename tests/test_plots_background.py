@@ -8,10 +8,21 @@ import os
 import subprocess
 import sys
 import textwrap
+from pathlib import Path
 
+import numpy as np
 import pytest
 
-from auvtrack.plots.background import COST, DEFAULT_COST, FigureFailed, split
+from auvtrack.plots.background import (
+    ALIGN,
+    COST,
+    DEFAULT_COST,
+    FigureFailed,
+    _read_shared,
+    _shared_file,
+    _write_shared,
+    split,
+)
 from auvtrack.scenarios import paper
 from auvtrack.sim import simulate
 
@@ -205,6 +216,36 @@ def test_the_figures_are_split_by_their_cost_and_keep_their_order():
     assert abs(loads[0] - loads[1]) <= max(COST.values())
     assert split(["a", "b"], 1) == [[0, 1]]
     assert split(["unknown"], 2) == [[0], []] and DEFAULT_COST > 0
+
+
+def test_a_request_goes_through_the_shared_file_its_arrays_mapped_and_equal():
+    block = np.arange(3000 * 5, dtype=float).reshape(3000, 5)
+    column = block[:, 1]  # a strided view, as a run's series are
+    request = {
+        "column": column,
+        "again": column,  # one array referenced twice stays one array
+        "ints": np.arange(4000, dtype=np.int32).reshape(2, 2000, order="F"),
+        "small": np.array([1.5, np.nan]),  # pickled with the rest
+        "text": "paper/proposed",
+        "path": Path("out"),
+    }
+    fd = _shared_file()
+    assert fd is not None  # Linux has memfd_create
+    try:
+        head, specs = _write_shared(fd, request)
+        back = _read_shared(fd, head, specs)
+    finally:
+        os.close(fd)
+    assert len(specs) == 2 and len(head) < 1000  # the arrays' bytes are not in the pickle
+    assert all(offset % ALIGN == 0 for offset, _, _ in specs)
+    np.testing.assert_array_equal(back["column"], column)
+    np.testing.assert_array_equal(back["ints"], request["ints"])
+    assert back["ints"].dtype == np.int32
+    assert back["again"] is back["column"]
+    np.testing.assert_array_equal(back["small"], request["small"])
+    assert back["text"] == "paper/proposed" and back["path"] == Path("out")
+    back["column"][0] = -1.0  # a private mapping: writable, the caller's data untouched
+    assert column[0] == 1.0 and back["column"].flags.aligned
 
 
 def test_figure_failed_names_each_figure():

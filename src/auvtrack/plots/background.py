@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import contextlib
 import gc
+import io
+import math
 import mmap
 import os
 import pickle
@@ -34,6 +36,8 @@ import time
 import traceback
 from multiprocessing.connection import Connection, Pipe
 from pathlib import Path
+
+import numpy as np
 
 from .._workers import _set_parent_death_signal
 from .figures import _run_figure_makers, save
@@ -109,33 +113,71 @@ def _shared_file() -> int | None:
         return None
 
 
-def _write_shared(fd: int, request) -> list[tuple[int, int]]:
-    """Write ``request`` pickled into the file ``fd`` (protocol 5: each array's data out of
-    band, copied once, at an aligned offset); returns (offset, size) of the pickle and of
-    each buffer, what :func:`_read_shared` needs.
+SHARED_BYTES = 4096
+"""An array of at least this many bytes goes through the shared file; a smaller one is
+pickled with the rest."""
 
-    Copying 30 MB into memory takes about 15 ms; sending the same bytes through a pipe
-    blocked the caller until the drawing process, still warming up, had read them all."""
-    buffers: list[pickle.PickleBuffer] = []
-    head = pickle.dumps(request, protocol=5, buffer_callback=buffers.append)
-    layout, offset = [], 0
-    os.ftruncate(fd, 0)  # what an earlier submit wrote is gone
-    for view in [memoryview(head), *(b.raw() for b in buffers)]:
-        layout.append((offset, view.nbytes))
+
+class _Sharing(pickle.Pickler):
+    """A pickler that leaves out the data of each large numpy array (in ``arrays``, once
+    each), keeping its place by its index there."""
+
+    def __init__(self, file, arrays: list[np.ndarray]):
+        super().__init__(file, protocol=pickle.HIGHEST_PROTOCOL)
+        self.arrays = arrays
+        self._index: dict[int, int] = {}  # id -> index; the arrays live while pickled
+
+    def persistent_id(self, obj):
+        if type(obj) is not np.ndarray or obj.dtype.hasobject or obj.nbytes < SHARED_BYTES:
+            return None
+        if id(obj) not in self._index:
+            self._index[id(obj)] = len(self.arrays)
+            self.arrays.append(obj)
+        return self._index[id(obj)]
+
+
+def _write_shared(fd: int, request) -> tuple[bytes, list]:
+    """Write each large array of ``request`` into the file ``fd`` (once, C-ordered, at an
+    aligned offset) and pickle the rest; returns the pickle and, per array, (offset, shape,
+    dtype): what :func:`_read_shared` needs.
+
+    A run's series are mostly strided views (columns of the recorded block), which a pickle
+    copies twice (into the pickle, then into the pipe): here each is copied once into the
+    file, 30 MB in about 25 ms. Sending the same bytes through the pipe blocked the caller
+    until the drawing process, still warming up, had read them all."""
+    arrays: list[np.ndarray] = []
+    buf = io.BytesIO()
+    _Sharing(buf, arrays).dump(request)
+    specs, offset = [], 0
+    os.ftruncate(fd, 0)  # nothing of an earlier request is left
+    for arr in arrays:
+        specs.append((offset, arr.shape, arr.dtype))
+        data = np.ascontiguousarray(arr).reshape(-1).view(np.uint8).data
         done = 0
-        while done < view.nbytes:  # pwrite may write less than asked
-            done += os.pwrite(fd, view[done:], offset + done)
-        offset += -(-view.nbytes // ALIGN) * ALIGN
-    return layout
+        while done < data.nbytes:  # pwrite may write less than asked
+            done += os.pwrite(fd, data[done:], offset + done)
+        offset += -(-arr.nbytes // ALIGN) * ALIGN
+    return buf.getvalue(), specs
 
 
-def _read_shared(fd: int, layout: list[tuple[int, int]]):
-    """The request :func:`_write_shared` wrote into ``fd``, its arrays mapped, not copied
-    (a private mapping: writable, a page copied only if written)."""
-    end = max(offset + size for offset, size in layout)
-    view = memoryview(mmap.mmap(fd, end, access=mmap.ACCESS_COPY))
-    (h0, hn), *rest = layout
-    return pickle.loads(view[h0 : h0 + hn], buffers=[view[o : o + n] for o, n in rest])
+class _Mapped(pickle.Unpickler):
+    def __init__(self, file, arrays: list[np.ndarray]):
+        super().__init__(file)
+        self.arrays = arrays
+
+    def persistent_load(self, pid):
+        return self.arrays[pid]
+
+
+def _read_shared(fd: int, head: bytes, specs: list):
+    """The request :func:`_write_shared` wrote, its arrays mapped from ``fd``, not copied (a
+    private mapping: writable, a page copied only where written)."""
+    arrays: list[np.ndarray] = []
+    if specs:
+        at, shape, dtype = specs[-1]
+        mm = mmap.mmap(fd, at + math.prod(shape) * dtype.itemsize, access=mmap.ACCESS_COPY)
+        arrays = [np.ndarray(shape, dtype, buffer=mm, offset=at) for at, shape, dtype in specs]
+    return _Mapped(io.BytesIO(head), arrays).load()
 
 
 def _warm() -> None:
@@ -180,15 +222,17 @@ def _portable(exc: BaseException) -> object:
 def _serve(conn: Connection, processes: int, shared: int | None) -> None:
     """The drawing process: warm up, wait for (result, folder, prefix), plan, draw, report.
 
-    The request comes as ("shared", layout), its bytes in the file ``shared``
+    The request comes as ("shared", pickle, specs), its arrays in the file ``shared``
     (:func:`_write_shared`), or as ("pickled", request) through the pipe."""
     _warm()
     request = conn.recv()
     if request is None:
         return
-    how, what = request
+    how, *what = request
     if how == "shared" and shared is not None:
-        what = _read_shared(shared, what)
+        what = _read_shared(shared, *what)
+    else:
+        (what,) = what
     result, out, prefix = what
     makers = _run_figure_makers(result)
     names = [name for name, _ in makers]
@@ -322,7 +366,7 @@ class FigureDrawer:
         message: tuple = ("pickled", request)
         if self._shared is not None:
             try:
-                message = ("shared", _write_shared(self._shared, request))
+                message = ("shared", *_write_shared(self._shared, request))
             except OSError:  # no memory to be had for it: through the pipe, as it can
                 pass
             finally:  # the drawing process has its own descriptor of the file
