@@ -19,6 +19,7 @@ controller's 31.4 MB in 0.26 s, against 25.3 MB in 3.1 s fully compressed).
 
 from __future__ import annotations
 
+import io
 import json
 import zipfile
 import zlib
@@ -60,6 +61,11 @@ replacement itself."""
 DEFLATE_PAYS = 0.5
 """An ``.npz`` member is deflated when a sample of it deflates to at most this fraction."""
 
+NPZ_LEVEL = 1
+"""zlib level of the ``.npz`` members deflated. What pays is the time axis and saturated or
+constant channels: at level 1 the paper run's time axis deflates to 0.19 MB in 6 ms,
+at the default level 6 to 0.22 MB in 25 ms."""
+
 
 def parse_save(save, *, field: str = "save") -> tuple[str, ...]:
     """The formats of ``save`` (``"npz,mat"`` or a sequence), checked, in the order given.
@@ -95,13 +101,17 @@ def parse_save(save, *, field: str = "save") -> tuple[str, ...]:
 
 def _deflate_pays(arr: np.ndarray) -> bool:
     """Whether zlib shrinks ``arr`` to :data:`DEFLATE_PAYS` of its size, judged on 16 blocks
-    of 4 kB spread over it (a level-1 pass over 64 kB: about a millisecond)."""
-    raw = np.ascontiguousarray(arr).reshape(-1).view(np.uint8)
-    block, n = 4096, 16
-    if raw.size > block * n:
-        starts = np.linspace(0, raw.size - block, n).astype(np.int64)
-        raw = np.concatenate([raw[s : s + block] for s in starts])
-    data = raw.tobytes()
+    of about 4 kB of rows spread over it (a level-1 pass over 64 kB: about 0.3 ms; the
+    blocks are taken from the array as it is, a strided series is not copied whole)."""
+    arr = np.asarray(arr)
+    if arr.ndim == 0 or arr.size == 0:
+        return False
+    n = 16
+    rows = max(1, 4096 // max(1, arr[0].nbytes))
+    if arr.shape[0] > rows * n:
+        starts = np.linspace(0, arr.shape[0] - rows, n).astype(np.int64)
+        arr = np.concatenate([arr[s : s + rows] for s in starts])
+    data = np.ascontiguousarray(arr).tobytes()
     return bool(data) and len(zlib.compress(data, 1)) <= DEFLATE_PAYS * len(data)
 
 
@@ -121,7 +131,12 @@ def _save_npz(result, path: Path) -> Path:
         for name, value in arrays.items():
             arr = np.asanyarray(value)
             info = zipfile.ZipInfo(name + ".npy", date_time=(1980, 1, 1, 0, 0, 0))
-            info.compress_type = zipfile.ZIP_DEFLATED if _deflate_pays(arr) else zipfile.ZIP_STORED
+            if _deflate_pays(arr):  # a few small members: deflated whole, at NPZ_LEVEL
+                data = io.BytesIO()
+                np.lib.format.write_array(data, arr, allow_pickle=False)
+                zf.writestr(info, data.getbuffer(), zipfile.ZIP_DEFLATED, NPZ_LEVEL)
+                continue
+            info.compress_type = zipfile.ZIP_STORED
             with zf.open(info, "w", force_zip64=True) as member:
                 np.lib.format.write_array(member, arr, allow_pickle=False)
     return path
