@@ -18,10 +18,12 @@ from auvtrack.plots.background import (
     COST,
     DEFAULT_COST,
     FigureFailed,
+    _queue,
     _read_shared,
     _shared_file,
+    _taken,
     _write_shared,
-    split,
+    heaviest_first,
 )
 from auvtrack.scenarios import paper
 from auvtrack.sim import simulate
@@ -115,29 +117,40 @@ def test_a_figure_that_fails_is_named_and_the_others_are_written(saved_run, tmp_
 
 
 @pytest.mark.parametrize(
-    "name, said",
+    "role, said",
     [
-        # split by COST: the second process draws the inputs, the first the derivatives
-        ("inputs", "its drawing process died before writing it"),
-        ("error_derivatives", "the drawing process failed: killed by signal 9"),
+        # the second process: the figure it was writing is missing, the first draws the rest
+        ("second", "its drawing process died before writing it"),
+        # the first, which reports to the caller: every figure is named as failed
+        ("first", "the drawing process failed: killed by signal 9"),
     ],
 )
 def test_a_drawing_process_killed_is_reported_by_name_and_leaves_no_temporary_file(
-    saved_run, tmp_path, name, said
+    saved_run, tmp_path, role, said
 ):
-    # the process that draws this figure dies in the middle of writing it
+    # the process dies in the middle of writing the first figure it takes; which figure
+    # that is depends on which process takes it first, so it writes the name down
     patch = f"""
+    script = os.getpid()  # the first drawing process's parent
     real_save = figures.save_figure
     def dying(fig, path, **kw):
-        if path.name == "{name}.png":
-            (path.parent / ".{name}.png.half.tmp").write_bytes(b"half")
+        if ("first" if os.getppid() == script else "second") == "{role}":
+            (out / "killed-on").write_text(path.name)
+            (path.parent / f".{{path.name}}.half.tmp").write_bytes(b"half")
             os.kill(os.getpid(), signal.SIGKILL)
         return real_save(fig, path, **kw)
     figures.save_figure = dying
     """
     report = _draw(saved_run, tmp_path, patch=patch)
+    name = (tmp_path / "killed-on").read_text().removesuffix(".png")
     assert report["failures"][name] == said
-    assert not (tmp_path / "background" / f"{name}.png").exists()
+    drawn = sorted(p.name for p in (tmp_path / "background").iterdir())
+    if role == "second":
+        assert list(report["failures"]) == [name]
+        assert len(drawn) == 9 and f"{name}.png" not in drawn  # the first drew all the rest
+    else:
+        assert len(report["failures"]) == 10 and set(report["failures"].values()) == {said}
+        assert f"{name}.png" not in drawn
     assert not list((tmp_path / "background").glob(".*.tmp"))
     assert not report["children_left"]
 
@@ -207,15 +220,19 @@ def test_closing_before_the_figures_are_done_kills_both_processes_and_their_file
     assert not report["children_left"]
 
 
-def test_the_figures_are_split_by_their_cost_and_keep_their_order():
-    names = list(COST)[:10]
-    shares = split(names, 2)
-    assert sorted(shares[0] + shares[1]) == list(range(10))
-    assert all(s == sorted(s) for s in shares)
-    loads = [sum(COST[names[i]] for i in s) for s in shares]
-    assert abs(loads[0] - loads[1]) <= max(COST.values())
-    assert split(["a", "b"], 1) == [[0, 1]]
-    assert split(["unknown"], 2) == [[0], []] and DEFAULT_COST > 0
+def test_the_figures_are_taken_heaviest_first_each_once():
+    names = ["path", "inputs", "weight_norms", "unknown", "error_derivatives"]
+    order = heaviest_first(names)
+    assert order == [1, 4, 3, 0, 2]  # 0.45, 0.45 (serial order), DEFAULT_COST, 0.15, 0.10
+    assert COST["inputs"] == COST["error_derivatives"] > DEFAULT_COST > COST["path"]
+    queue = _queue(order)
+    try:
+        first = _taken(queue)
+        assert [next(first), next(first)] == [1, 4]
+        assert list(_taken(queue)) == [3, 0, 2]  # another reader takes what is left
+        assert list(first) == []
+    finally:
+        os.close(queue)
 
 
 def test_a_request_goes_through_the_shared_file_its_arrays_mapped_and_equal():

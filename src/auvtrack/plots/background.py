@@ -7,7 +7,8 @@ matplotlib and draws a throw-away figure (fonts, the mathtext parser) while the 
 simulates. When the result is handed over (:meth:`FigureDrawer.submit`: its arrays copied
 into a shared memory file, a few bytes through a pipe, so the caller does not wait for the
 drawing process), that process forks once more, and the two draw the figures of
-:func:`auvtrack.plots.run_figures` between them, each written atomically by
+:func:`auvtrack.plots.run_figures` between them, each taking the next from a queue as it
+finishes one (heaviest first), each written atomically by
 :func:`auvtrack.plots.save` exactly as the serial drawing writes it; meanwhile the caller
 writes the metrics and the time series. :meth:`FigureDrawer.wait` returns the paths in the
 serial order, or raises naming each figure that failed.
@@ -34,6 +35,7 @@ import sys
 import threading
 import time
 import traceback
+from collections.abc import Iterator
 from multiprocessing.connection import Connection, Pipe
 from pathlib import Path
 
@@ -60,8 +62,9 @@ COST = {
     "actuators": 0.35,
 }
 """CPU seconds to build and save each figure of the paper run (proposed controller, 2
-cores, measured one figure at a time): the weights that split the figures between the
-drawing processes. A figure not listed weighs :data:`DEFAULT_COST`."""
+cores, measured one figure at a time): the order in which the drawing processes take the
+figures, heaviest first (:func:`heaviest_first`). A figure not listed weighs
+:data:`DEFAULT_COST`."""
 
 DEFAULT_COST = 0.3
 
@@ -92,16 +95,32 @@ def can_fork() -> bool:
     return sys.platform.startswith("linux") and threading.active_count() == 1
 
 
-def split(names: list[str], processes: int) -> list[list[int]]:
-    """Indices of ``names`` per process, heaviest first onto the least loaded (by
-    :data:`COST`), each share in the serial order."""
-    loads = [0.0] * processes
-    shares: list[list[int]] = [[] for _ in range(processes)]
-    for i in sorted(range(len(names)), key=lambda i: -COST.get(names[i], DEFAULT_COST)):
-        k = loads.index(min(loads))
-        loads[k] += COST.get(names[i], DEFAULT_COST)
-        shares[k].append(i)
-    return [sorted(s) for s in shares]
+def heaviest_first(names: list[str]) -> list[int]:
+    """Indices of ``names``, the heaviest figure first (by :data:`COST`; equal costs in the
+    serial order): the order the drawing processes take them in, so that the last figure
+    taken is a light one and the processes end close together."""
+    return sorted(range(len(names)), key=lambda i: -COST.get(names[i], DEFAULT_COST))
+
+
+def _queue(order: list[int]) -> int:
+    """The reading end of a pipe that holds ``order``, two bytes an index, its writing end
+    closed: each drawing process takes the next figure from it (:func:`_taken`) as it
+    finishes one, so a process that is slower (a busy core) draws fewer. A read of two bytes
+    from a pipe is atomic: two processes never take one figure, nor split an index."""
+    if len(order) > 16384:  # more than the 64 kB a pipe holds without a reader
+        raise ValueError(f"{len(order)} figures: at most 16384 are drawn in the background")
+    read, write = os.pipe()
+    try:
+        os.write(write, b"".join(i.to_bytes(2, "big") for i in order))
+    finally:
+        os.close(write)
+    return read
+
+
+def _taken(queue: int) -> Iterator[int]:
+    """The indices this process takes from ``queue`` (:func:`_queue`), until it is empty."""
+    while index := os.read(queue, 2):
+        yield int.from_bytes(index, "big")
 
 
 def _shared_file() -> int | None:
@@ -194,7 +213,8 @@ def _warm() -> None:
 
 
 def _draw(makers, indices, out: Path, prefix: str) -> list[tuple[int, str | None, object]]:
-    """Draw the figures ``indices`` of ``makers``: (index, path or None, error or None)."""
+    """Draw the figures ``indices`` (any iterable) of ``makers``: (index, path or None, error
+    or None) of each."""
     done: list[tuple[int, str | None, object]] = []
     renderers: dict = {}  # as run_figures shares them
     for i in indices:
@@ -234,15 +254,20 @@ def _serve(conn: Connection, processes: int, shared: int | None) -> None:
     else:
         (what,) = what
     result, out, prefix = what
+    # matplotlib's modules, the warm-up's and the result's objects out of the collector's
+    # reach: its full collections while the figures are drawn would walk them each time
+    # (the figures' own garbage is still collected): 1.98-2.05 -> 1.93-1.94 s of CPU for
+    # the paper run's ten figures drawn in one process
+    gc.freeze()
     makers = _run_figure_makers(result)
     names = [name for name, _ in makers]
-    shares = split(names, max(1, min(processes, len(names))))
+    queue = _queue(heaviest_first(names))
     helper: tuple[int, Connection] | None = None  # the second process and its pipe
-    if len(shares) > 1:
+    if processes > 1 and len(names) > 1:
         mine, theirs = Pipe(duplex=False)
         first = os.getpid()
         pid = os.fork()
-        if pid == 0:  # the second drawing process: the other share, then exit
+        if pid == 0:  # the second drawing process: figures from the queue, then exit
             code = 1
             try:
                 _set_parent_death_signal()
@@ -250,7 +275,7 @@ def _serve(conn: Connection, processes: int, shared: int | None) -> None:
                     return
                 mine.close()
                 conn.close()  # the caller sees the end of the pipe when the first process ends
-                theirs.send(_draw(makers, shares[1], Path(out), prefix))
+                theirs.send(_draw(makers, _taken(queue), Path(out), prefix))
                 code = 0
             finally:
                 os._exit(code)
@@ -258,12 +283,12 @@ def _serve(conn: Connection, processes: int, shared: int | None) -> None:
         helper = (pid, mine)
     # the second process's pid goes with the plan: a caller that closes early waits for it
     conn.send(("plan", names, helper[0] if helper is not None else 0))
-    done = _draw(makers, shares[0], Path(out), prefix)
+    done = _draw(makers, _taken(queue), Path(out), prefix)
     if helper is not None:
         try:
             done += helper[1].recv()
         except EOFError:
-            pass  # the helper died: its figures are missing from the report, the caller says so
+            pass  # the helper died: the figure it was drawing is missing, the caller says so
         os.waitpid(helper[0], 0)
     conn.send(("done", sorted(done, key=lambda d: d[0])))
 
