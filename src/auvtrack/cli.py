@@ -308,16 +308,19 @@ def run(
     writes its results, prints why and exits with status 1. Every file is
     replaced atomically, and --out is locked while the command runs.
     """
-    # imported before the drawing processes fork, so that they share these modules
+    # imported before the drawing process forks, so that it shares these modules (it
+    # unpickles a Result); the config (pydantic) comes after: the drawing process imports
+    # matplotlib and warms up meanwhile, 0.15 s earlier, and never needs pydantic
     from . import sim  # noqa: F401  # deferred: numba, not for --help
-    from .config import build_scenario  # deferred: pydantic, not for --help
-    from .run_folder import parse_save  # deferred: config and plots (matplotlib)
 
-    formats = parse_save(save, field="--save")  # a missing pyarrow is said before the run
-    cfg = _load(config)
-    scenario = build_scenario(cfg)
     try:
         with _figure_drawer(figures) as drawer:
+            from .config import build_scenario  # deferred: pydantic, not for --help
+            from .run_folder import parse_save  # deferred: config and plots (matplotlib)
+
+            formats = parse_save(save, field="--save")  # a missing pyarrow: said before the run
+            cfg = _load(config)
+            scenario = build_scenario(cfg)
             _run(cfg, scenario, out, formats, figures, drawer)
     except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM: said, and the usual 130 / 143
         # (click would turn it into a silent 130); the drawing processes and their
