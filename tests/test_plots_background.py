@@ -101,6 +101,20 @@ def test_the_figures_drawn_in_the_background_are_the_serial_ones(saved_run, tmp_
     assert not list((tmp_path / "background").glob(".*.tmp"))
 
 
+def test_without_a_shared_file_the_result_goes_through_the_pipe(saved_run, tmp_path):
+    patch = """
+    import auvtrack.plots.background as background
+    background._shared_file = lambda: None  # no memfd to be had
+    """
+    report = _draw(saved_run, tmp_path, patch=patch, serial=True)
+    names = [os.path.basename(p) for p in report["paths"]]
+    assert len(names) == 10 and names == [os.path.basename(p) for p in report["serial"]]
+    for name in names:
+        drawn = (tmp_path / "background" / name).read_bytes()
+        assert drawn == (tmp_path / "serial" / name).read_bytes(), name
+    assert not report["children_left"]
+
+
 def test_a_figure_that_fails_is_named_and_the_others_are_written(saved_run, tmp_path):
     patch = """
     def broken(result, **kw):
