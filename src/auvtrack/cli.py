@@ -384,6 +384,8 @@ def _run(cfg, scenario, out: str, formats, figures: bool, drawer) -> None:
     t0 = cfg.metrics.t0
     # auvtrack.plots (matplotlib, a dependency) came with the run folder writer above
     summ = run_summary(res, t0=t0, name=cfg.simulation.name, metrics_section=cfg.metrics)
+    # the report's IAE (0.02 s) while the figures are drawn, not after they are done
+    late, full = _iae_or_none(res, t0), _iae_or_none(res, 0.0)
     try:
         written = write_run(
             res, folder, config=cfg, figures=figures, save=formats, summary=summ, drawer=drawer
@@ -396,7 +398,6 @@ def _run(cfg, scenario, out: str, formats, figures: bool, drawer) -> None:
     table.add_column("channel")
     table.add_column(f"t0 = {t0:g} s", justify="right")
     table.add_column("t0 = 0 s", justify="right")
-    late, full = _iae_or_none(res, t0), _iae_or_none(res, 0.0)
     for i, name in enumerate(("x [m s]", "y [m s]", "psi [rad s]")):
         table.add_row(
             name, _fmt(None if late is None else late[i]), _fmt(None if full is None else full[i])
