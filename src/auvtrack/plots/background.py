@@ -289,8 +289,9 @@ def _serve(conn: Connection, processes: int, shared: int | None) -> None:
             done += helper[1].recv()
         except EOFError:
             pass  # the helper died: the figure it was drawing is missing, the caller says so
-        os.waitpid(helper[0], 0)
     conn.send(("done", sorted(done, key=lambda d: d[0])))
+    if helper is not None:  # reaped once the caller has its answer: its exit takes 15-20 ms
+        os.waitpid(helper[0], 0)
 
 
 def _child(
@@ -428,8 +429,9 @@ class FigureDrawer:
             names = self._names or self._planned()
             raise FigureFailed({name: f"the drawing process failed: {rest[0]}" for name in names})
         (done,) = rest
+        # every figure is written: the processes end on their own, and close() (leaving the
+        # block) reaps them, so the caller does not wait here for their exit (15-20 ms)
         self._finished = True
-        self.close()
         names = self._names or []
         paths = {i: path for i, path, _ in done if path is not None}
         errors = {names[i]: err for i, _, err in done if err is not None}
