@@ -8,10 +8,23 @@ import os
 import subprocess
 import sys
 import textwrap
+from pathlib import Path
 
+import numpy as np
 import pytest
 
-from auvtrack.plots.background import COST, DEFAULT_COST, FigureFailed, split
+from auvtrack.plots.background import (
+    ALIGN,
+    COST,
+    DEFAULT_COST,
+    FigureFailed,
+    _queue,
+    _read_shared,
+    _shared_file,
+    _taken,
+    _write_shared,
+    heaviest_first,
+)
 from auvtrack.scenarios import paper
 from auvtrack.sim import simulate
 
@@ -88,6 +101,20 @@ def test_the_figures_drawn_in_the_background_are_the_serial_ones(saved_run, tmp_
     assert not list((tmp_path / "background").glob(".*.tmp"))
 
 
+def test_without_a_shared_file_the_result_goes_through_the_pipe(saved_run, tmp_path):
+    patch = """
+    import auvtrack.plots.background as background
+    background._shared_file = lambda: None  # no memfd to be had
+    """
+    report = _draw(saved_run, tmp_path, patch=patch, serial=True)
+    names = [os.path.basename(p) for p in report["paths"]]
+    assert len(names) == 10 and names == [os.path.basename(p) for p in report["serial"]]
+    for name in names:
+        drawn = (tmp_path / "background" / name).read_bytes()
+        assert drawn == (tmp_path / "serial" / name).read_bytes(), name
+    assert not report["children_left"]
+
+
 def test_a_figure_that_fails_is_named_and_the_others_are_written(saved_run, tmp_path):
     patch = """
     def broken(result, **kw):
@@ -104,29 +131,40 @@ def test_a_figure_that_fails_is_named_and_the_others_are_written(saved_run, tmp_
 
 
 @pytest.mark.parametrize(
-    "name, said",
+    "role, said",
     [
-        # split by COST: the second process draws the inputs, the first the derivatives
-        ("inputs", "its drawing process died before writing it"),
-        ("error_derivatives", "the drawing process failed: killed by signal 9"),
+        # the second process: the figure it was writing is missing, the first draws the rest
+        ("second", "its drawing process died before writing it"),
+        # the first, which reports to the caller: every figure is named as failed
+        ("first", "the drawing process failed: killed by signal 9"),
     ],
 )
 def test_a_drawing_process_killed_is_reported_by_name_and_leaves_no_temporary_file(
-    saved_run, tmp_path, name, said
+    saved_run, tmp_path, role, said
 ):
-    # the process that draws this figure dies in the middle of writing it
+    # the process dies in the middle of writing the first figure it takes; which figure
+    # that is depends on which process takes it first, so it writes the name down
     patch = f"""
+    script = os.getpid()  # the first drawing process's parent
     real_save = figures.save_figure
     def dying(fig, path, **kw):
-        if path.name == "{name}.png":
-            (path.parent / ".{name}.png.half.tmp").write_bytes(b"half")
+        if ("first" if os.getppid() == script else "second") == "{role}":
+            (out / "killed-on").write_text(path.name)
+            (path.parent / f".{{path.name}}.half.tmp").write_bytes(b"half")
             os.kill(os.getpid(), signal.SIGKILL)
         return real_save(fig, path, **kw)
     figures.save_figure = dying
     """
     report = _draw(saved_run, tmp_path, patch=patch)
+    name = (tmp_path / "killed-on").read_text().removesuffix(".png")
     assert report["failures"][name] == said
-    assert not (tmp_path / "background" / f"{name}.png").exists()
+    drawn = sorted(p.name for p in (tmp_path / "background").iterdir())
+    if role == "second":
+        assert list(report["failures"]) == [name]
+        assert len(drawn) == 9 and f"{name}.png" not in drawn  # the first drew all the rest
+    else:
+        assert len(report["failures"]) == 10 and set(report["failures"].values()) == {said}
+        assert f"{name}.png" not in drawn
     assert not list((tmp_path / "background").glob(".*.tmp"))
     assert not report["children_left"]
 
@@ -196,15 +234,49 @@ def test_closing_before_the_figures_are_done_kills_both_processes_and_their_file
     assert not report["children_left"]
 
 
-def test_the_figures_are_split_by_their_cost_and_keep_their_order():
-    names = list(COST)[:10]
-    shares = split(names, 2)
-    assert sorted(shares[0] + shares[1]) == list(range(10))
-    assert all(s == sorted(s) for s in shares)
-    loads = [sum(COST[names[i]] for i in s) for s in shares]
-    assert abs(loads[0] - loads[1]) <= max(COST.values())
-    assert split(["a", "b"], 1) == [[0, 1]]
-    assert split(["unknown"], 2) == [[0], []] and DEFAULT_COST > 0
+def test_the_figures_are_taken_heaviest_first_each_once():
+    names = ["path", "inputs", "weight_norms", "unknown", "error_derivatives"]
+    order = heaviest_first(names)
+    assert order == [1, 4, 3, 0, 2]  # 0.45, 0.45 (serial order), DEFAULT_COST, 0.15, 0.10
+    assert COST["inputs"] == COST["error_derivatives"] > DEFAULT_COST > COST["path"]
+    queue = _queue(order)
+    try:
+        first = _taken(queue)
+        assert [next(first), next(first)] == [1, 4]
+        assert list(_taken(queue)) == [3, 0, 2]  # another reader takes what is left
+        assert list(first) == []
+    finally:
+        os.close(queue)
+
+
+def test_a_request_goes_through_the_shared_file_its_arrays_mapped_and_equal():
+    block = np.arange(3000 * 5, dtype=float).reshape(3000, 5)
+    column = block[:, 1]  # a strided view, as a run's series are
+    request = {
+        "column": column,
+        "again": column,  # one array referenced twice stays one array
+        "ints": np.arange(4000, dtype=np.int32).reshape(2, 2000, order="F"),
+        "small": np.array([1.5, np.nan]),  # pickled with the rest
+        "text": "paper/proposed",
+        "path": Path("out"),
+    }
+    fd = _shared_file()
+    assert fd is not None  # Linux has memfd_create
+    try:
+        head, specs = _write_shared(fd, request)
+        back = _read_shared(fd, head, specs)
+    finally:
+        os.close(fd)
+    assert len(specs) == 2 and len(head) < 1000  # the arrays' bytes are not in the pickle
+    assert all(offset % ALIGN == 0 for offset, _, _ in specs)
+    np.testing.assert_array_equal(back["column"], column)
+    np.testing.assert_array_equal(back["ints"], request["ints"])
+    assert back["ints"].dtype == np.int32
+    assert back["again"] is back["column"]
+    np.testing.assert_array_equal(back["small"], request["small"])
+    assert back["text"] == "paper/proposed" and back["path"] == Path("out")
+    back["column"][0] = -1.0  # a private mapping: writable, the caller's data untouched
+    assert column[0] == 1.0 and back["column"].flags.aligned
 
 
 def test_figure_failed_names_each_figure():

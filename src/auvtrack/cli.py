@@ -308,16 +308,19 @@ def run(
     writes its results, prints why and exits with status 1. Every file is
     replaced atomically, and --out is locked while the command runs.
     """
-    # imported before the drawing processes fork, so that they share these modules
+    # imported before the drawing process forks, so that it shares these modules (it
+    # unpickles a Result); the config (pydantic) comes after: the drawing process imports
+    # matplotlib and warms up meanwhile, 0.15 s earlier, and never needs pydantic
     from . import sim  # noqa: F401  # deferred: numba, not for --help
-    from .config import build_scenario  # deferred: pydantic, not for --help
-    from .run_folder import parse_save  # deferred: config and plots (matplotlib)
 
-    formats = parse_save(save, field="--save")  # a missing pyarrow is said before the run
-    cfg = _load(config)
-    scenario = build_scenario(cfg)
     try:
         with _figure_drawer(figures) as drawer:
+            from .config import build_scenario  # deferred: pydantic, not for --help
+            from .run_folder import parse_save  # deferred: config and plots (matplotlib)
+
+            formats = parse_save(save, field="--save")  # a missing pyarrow: said before the run
+            cfg = _load(config)
+            scenario = build_scenario(cfg)
             _run(cfg, scenario, out, formats, figures, drawer)
     except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM: said, and the usual 130 / 143
         # (click would turn it into a silent 130); the drawing processes and their
@@ -381,6 +384,8 @@ def _run(cfg, scenario, out: str, formats, figures: bool, drawer) -> None:
     t0 = cfg.metrics.t0
     # auvtrack.plots (matplotlib, a dependency) came with the run folder writer above
     summ = run_summary(res, t0=t0, name=cfg.simulation.name, metrics_section=cfg.metrics)
+    # the report's IAE (0.02 s) while the figures are drawn, not after they are done
+    late, full = _iae_or_none(res, t0), _iae_or_none(res, 0.0)
     try:
         written = write_run(
             res, folder, config=cfg, figures=figures, save=formats, summary=summ, drawer=drawer
@@ -393,7 +398,6 @@ def _run(cfg, scenario, out: str, formats, figures: bool, drawer) -> None:
     table.add_column("channel")
     table.add_column(f"t0 = {t0:g} s", justify="right")
     table.add_column("t0 = 0 s", justify="right")
-    late, full = _iae_or_none(res, t0), _iae_or_none(res, 0.0)
     for i, name in enumerate(("x [m s]", "y [m s]", "psi [rad s]")):
         table.add_row(
             name, _fmt(None if late is None else late[i]), _fmt(None if full is None else full[i])

@@ -4,9 +4,11 @@
 paper run, against 0.2 s for the compiled loop), on a machine with two cores. So the command
 forks a drawing process before it simulates (:meth:`FigureDrawer.start`); it imports
 matplotlib and draws a throw-away figure (fonts, the mathtext parser) while the caller
-simulates. When the result is handed over (:meth:`FigureDrawer.submit`, pickled through a
-pipe), that process forks once more, and the two draw the figures of
-:func:`auvtrack.plots.run_figures` between them, each written atomically by
+simulates. When the result is handed over (:meth:`FigureDrawer.submit`: its arrays copied
+into a shared memory file, a few bytes through a pipe, so the caller does not wait for the
+drawing process), that process forks once more, and the two draw the figures of
+:func:`auvtrack.plots.run_figures` between them, each taking the next from a queue as it
+finishes one (heaviest first), each written atomically by
 :func:`auvtrack.plots.save` exactly as the serial drawing writes it; meanwhile the caller
 writes the metrics and the time series. :meth:`FigureDrawer.wait` returns the paths in the
 serial order, or raises naming each figure that failed.
@@ -23,6 +25,9 @@ from __future__ import annotations
 
 import contextlib
 import gc
+import io
+import math
+import mmap
 import os
 import pickle
 import signal
@@ -30,8 +35,11 @@ import sys
 import threading
 import time
 import traceback
+from collections.abc import Iterator
 from multiprocessing.connection import Connection, Pipe
 from pathlib import Path
+
+import numpy as np
 
 from .._workers import _set_parent_death_signal
 from .figures import _run_figure_makers, save
@@ -54,10 +62,15 @@ COST = {
     "actuators": 0.35,
 }
 """CPU seconds to build and save each figure of the paper run (proposed controller, 2
-cores, measured one figure at a time): the weights that split the figures between the
-drawing processes. A figure not listed weighs :data:`DEFAULT_COST`."""
+cores, measured one figure at a time): the order in which the drawing processes take the
+figures, heaviest first (:func:`heaviest_first`). A figure not listed weighs
+:data:`DEFAULT_COST`."""
 
 DEFAULT_COST = 0.3
+
+ALIGN = 64
+"""Byte alignment of each array's data in the shared file (a cache line), so the arrays the
+drawing process maps are aligned as numpy's own are."""
 
 
 class FigureFailed(RuntimeError):
@@ -82,16 +95,108 @@ def can_fork() -> bool:
     return sys.platform.startswith("linux") and threading.active_count() == 1
 
 
-def split(names: list[str], processes: int) -> list[list[int]]:
-    """Indices of ``names`` per process, heaviest first onto the least loaded (by
-    :data:`COST`), each share in the serial order."""
-    loads = [0.0] * processes
-    shares: list[list[int]] = [[] for _ in range(processes)]
-    for i in sorted(range(len(names)), key=lambda i: -COST.get(names[i], DEFAULT_COST)):
-        k = loads.index(min(loads))
-        loads[k] += COST.get(names[i], DEFAULT_COST)
-        shares[k].append(i)
-    return [sorted(s) for s in shares]
+def heaviest_first(names: list[str]) -> list[int]:
+    """Indices of ``names``, the heaviest figure first (by :data:`COST`; equal costs in the
+    serial order): the order the drawing processes take them in, so that the last figure
+    taken is a light one and the processes end close together."""
+    return sorted(range(len(names)), key=lambda i: -COST.get(names[i], DEFAULT_COST))
+
+
+def _queue(order: list[int]) -> int:
+    """The reading end of a pipe that holds ``order``, two bytes an index, its writing end
+    closed: each drawing process takes the next figure from it (:func:`_taken`) as it
+    finishes one, so a process that is slower (a busy core) draws fewer. A read of two bytes
+    from a pipe is atomic: two processes never take one figure, nor split an index."""
+    if len(order) > 16384:  # more than the 64 kB a pipe holds without a reader
+        raise ValueError(f"{len(order)} figures: at most 16384 are drawn in the background")
+    read, write = os.pipe()
+    try:
+        os.write(write, b"".join(i.to_bytes(2, "big") for i in order))
+    finally:
+        os.close(write)
+    return read
+
+
+def _taken(queue: int) -> Iterator[int]:
+    """The indices this process takes from ``queue`` (:func:`_queue`), until it is empty."""
+    while index := os.read(queue, 2):
+        yield int.from_bytes(index, "big")
+
+
+def _shared_file() -> int | None:
+    """A file in memory that the drawing process inherits (its descriptor), for the result's
+    arrays; None where the system has none to give (the result then goes through the pipe)."""
+    try:
+        return os.memfd_create("auvtrack-figures")
+    except (AttributeError, OSError):
+        return None
+
+
+SHARED_BYTES = 4096
+"""An array of at least this many bytes goes through the shared file; a smaller one is
+pickled with the rest."""
+
+
+class _Sharing(pickle.Pickler):
+    """A pickler that leaves out the data of each large numpy array (in ``arrays``, once
+    each), keeping its place by its index there."""
+
+    def __init__(self, file, arrays: list[np.ndarray]):
+        super().__init__(file, protocol=pickle.HIGHEST_PROTOCOL)
+        self.arrays = arrays
+        self._index: dict[int, int] = {}  # id -> index; the arrays live while pickled
+
+    def persistent_id(self, obj):
+        if type(obj) is not np.ndarray or obj.dtype.hasobject or obj.nbytes < SHARED_BYTES:
+            return None
+        if id(obj) not in self._index:
+            self._index[id(obj)] = len(self.arrays)
+            self.arrays.append(obj)
+        return self._index[id(obj)]
+
+
+def _write_shared(fd: int, request) -> tuple[bytes, list]:
+    """Write each large array of ``request`` into the file ``fd`` (once, C-ordered, at an
+    aligned offset) and pickle the rest; returns the pickle and, per array, (offset, shape,
+    dtype): what :func:`_read_shared` needs.
+
+    A run's series are mostly strided views (columns of the recorded block), which a pickle
+    copies twice (into the pickle, then into the pipe): here each is copied once into the
+    file, 30 MB in about 25 ms. Sending the same bytes through the pipe blocked the caller
+    until the drawing process, still warming up, had read them all."""
+    arrays: list[np.ndarray] = []
+    buf = io.BytesIO()
+    _Sharing(buf, arrays).dump(request)
+    specs, offset = [], 0
+    os.ftruncate(fd, 0)  # nothing of an earlier request is left
+    for arr in arrays:
+        specs.append((offset, arr.shape, arr.dtype))
+        data = np.ascontiguousarray(arr).reshape(-1).view(np.uint8).data
+        done = 0
+        while done < data.nbytes:  # pwrite may write less than asked
+            done += os.pwrite(fd, data[done:], offset + done)
+        offset += -(-arr.nbytes // ALIGN) * ALIGN
+    return buf.getvalue(), specs
+
+
+class _Mapped(pickle.Unpickler):
+    def __init__(self, file, arrays: list[np.ndarray]):
+        super().__init__(file)
+        self.arrays = arrays
+
+    def persistent_load(self, pid):
+        return self.arrays[pid]
+
+
+def _read_shared(fd: int, head: bytes, specs: list):
+    """The request :func:`_write_shared` wrote, its arrays mapped from ``fd``, not copied (a
+    private mapping: writable, a page copied only where written)."""
+    arrays: list[np.ndarray] = []
+    if specs:
+        at, shape, dtype = specs[-1]
+        mm = mmap.mmap(fd, at + math.prod(shape) * dtype.itemsize, access=mmap.ACCESS_COPY)
+        arrays = [np.ndarray(shape, dtype, buffer=mm, offset=at) for at, shape, dtype in specs]
+    return _Mapped(io.BytesIO(head), arrays).load()
 
 
 def _warm() -> None:
@@ -108,7 +213,8 @@ def _warm() -> None:
 
 
 def _draw(makers, indices, out: Path, prefix: str) -> list[tuple[int, str | None, object]]:
-    """Draw the figures ``indices`` of ``makers``: (index, path or None, error or None)."""
+    """Draw the figures ``indices`` (any iterable) of ``makers``: (index, path or None, error
+    or None) of each."""
     done: list[tuple[int, str | None, object]] = []
     renderers: dict = {}  # as run_figures shares them
     for i in indices:
@@ -133,22 +239,35 @@ def _portable(exc: BaseException) -> object:
         return f"{type(exc).__name__}: {exc}\n{text}"
 
 
-def _serve(conn: Connection, processes: int) -> None:
-    """The drawing process: warm up, wait for (result, folder, prefix), plan, draw, report."""
+def _serve(conn: Connection, processes: int, shared: int | None) -> None:
+    """The drawing process: warm up, wait for (result, folder, prefix), plan, draw, report.
+
+    The request comes as ("shared", pickle, specs), its arrays in the file ``shared``
+    (:func:`_write_shared`), or as ("pickled", request) through the pipe."""
     _warm()
     request = conn.recv()
     if request is None:
         return
-    result, out, prefix = request
+    how, *what = request
+    if how == "shared" and shared is not None:
+        what = _read_shared(shared, *what)
+    else:
+        (what,) = what
+    result, out, prefix = what
+    # matplotlib's modules, the warm-up's and the result's objects out of the collector's
+    # reach: its full collections while the figures are drawn would walk them each time
+    # (the figures' own garbage is still collected): 1.98-2.05 -> 1.93-1.94 s of CPU for
+    # the paper run's ten figures drawn in one process
+    gc.freeze()
     makers = _run_figure_makers(result)
     names = [name for name, _ in makers]
-    shares = split(names, max(1, min(processes, len(names))))
+    queue = _queue(heaviest_first(names))
     helper: tuple[int, Connection] | None = None  # the second process and its pipe
-    if len(shares) > 1:
+    if processes > 1 and len(names) > 1:
         mine, theirs = Pipe(duplex=False)
         first = os.getpid()
         pid = os.fork()
-        if pid == 0:  # the second drawing process: the other share, then exit
+        if pid == 0:  # the second drawing process: figures from the queue, then exit
             code = 1
             try:
                 _set_parent_death_signal()
@@ -156,7 +275,7 @@ def _serve(conn: Connection, processes: int) -> None:
                     return
                 mine.close()
                 conn.close()  # the caller sees the end of the pipe when the first process ends
-                theirs.send(_draw(makers, shares[1], Path(out), prefix))
+                theirs.send(_draw(makers, _taken(queue), Path(out), prefix))
                 code = 0
             finally:
                 os._exit(code)
@@ -164,17 +283,20 @@ def _serve(conn: Connection, processes: int) -> None:
         helper = (pid, mine)
     # the second process's pid goes with the plan: a caller that closes early waits for it
     conn.send(("plan", names, helper[0] if helper is not None else 0))
-    done = _draw(makers, shares[0], Path(out), prefix)
+    done = _draw(makers, _taken(queue), Path(out), prefix)
     if helper is not None:
         try:
             done += helper[1].recv()
         except EOFError:
-            pass  # the helper died: its figures are missing from the report, the caller says so
-        os.waitpid(helper[0], 0)
+            pass  # the helper died: the figure it was drawing is missing, the caller says so
     conn.send(("done", sorted(done, key=lambda d: d[0])))
+    if helper is not None:  # reaped once the caller has its answer: its exit takes 15-20 ms
+        os.waitpid(helper[0], 0)
 
 
-def _child(conn: Connection, parent: Connection, processes: int, parent_pid: int) -> None:
+def _child(
+    conn: Connection, parent: Connection, processes: int, parent_pid: int, shared: int | None
+) -> None:
     """The forked drawing process, from its first line to its ``os._exit``."""
     code = 1
     try:
@@ -184,7 +306,7 @@ def _child(conn: Connection, parent: Connection, processes: int, parent_pid: int
         if os.getppid() != parent_pid:  # the parent died before the signal was set
             return
         parent.close()
-        _serve(conn, processes)
+        _serve(conn, processes, shared)
         code = 0
     except BaseException:
         with contextlib.suppress(Exception):  # the error's last line: one line for the caller
@@ -202,9 +324,10 @@ class FigureDrawer:
     removes the temporary file of a figure that was being written, if any.
     """
 
-    def __init__(self, pid: int, conn: Connection):
+    def __init__(self, pid: int, conn: Connection, shared: int | None = None):
         self.pid = pid
         self._conn = conn
+        self._shared = shared  # the file the result's arrays go through, if any
         self._names: list[str] | None = None
         self._helper = 0  # the second drawing process, once the plan says it
         self._out: Path | None = None
@@ -223,6 +346,7 @@ class FigureDrawer:
         if processes is None:
             processes = 2 if len(os.sched_getaffinity(0)) >= 2 else 1
         ours, theirs = Pipe(duplex=True)
+        shared = _shared_file()
         for stream in (sys.stdout, sys.stderr):  # nothing buffered is written twice
             with contextlib.suppress(Exception):
                 stream.flush()
@@ -238,11 +362,13 @@ class FigureDrawer:
             gc.unfreeze()
             ours.close()
             theirs.close()
+            if shared is not None:
+                os.close(shared)
             return None
         if pid == 0:
-            _child(theirs, ours, processes, parent_pid)  # never returns
+            _child(theirs, ours, processes, parent_pid, shared)  # never returns
         theirs.close()
-        return cls(pid, ours)
+        return cls(pid, ours, shared)
 
     def __enter__(self) -> FigureDrawer:
         return self
@@ -256,11 +382,24 @@ class FigureDrawer:
         return self._result is not None
 
     def submit(self, result, out_dir, *, prefix: str = "") -> None:
-        """Hand over ``result``: its figures are drawn into ``out_dir`` from now on."""
+        """Hand over ``result``: its figures are drawn into ``out_dir`` from now on.
+
+        Returns at once (the arrays copied into the shared file, a few bytes sent), not
+        once the drawing process has finished warming up and read them."""
         self._out, self._prefix, self._result = Path(out_dir), prefix, result
         self._out.mkdir(parents=True, exist_ok=True)
+        request = (result, self._out, prefix)
+        message: tuple = ("pickled", request)
+        if self._shared is not None:
+            try:
+                message = ("shared", *_write_shared(self._shared, request))
+            except OSError:  # no memory to be had for it: through the pipe, as it can
+                pass
+            finally:  # the drawing process has its own descriptor of the file
+                os.close(self._shared)
+                self._shared = None
         with contextlib.suppress(BrokenPipeError):  # it has died: wait() says how, by name
-            self._conn.send((result, self._out, prefix))
+            self._conn.send(message)
 
     def _planned(self) -> list[str]:
         """The figures the submitted result would get, named here when the drawing process
@@ -290,8 +429,9 @@ class FigureDrawer:
             names = self._names or self._planned()
             raise FigureFailed({name: f"the drawing process failed: {rest[0]}" for name in names})
         (done,) = rest
+        # every figure is written: the processes end on their own, and close() (leaving the
+        # block) reaps them, so the caller does not wait here for their exit (15-20 ms)
         self._finished = True
-        self.close()
         names = self._names or []
         paths = {i: path for i, path, _ in done if path is not None}
         errors = {names[i]: err for i, _, err in done if err is not None}
@@ -336,6 +476,9 @@ class FigureDrawer:
             self.pid = 0
         if not self._finished:
             self._read_plan()
+        if self._shared is not None:  # never submitted
+            os.close(self._shared)
+            self._shared = None
         if not self._conn.closed:
             self._conn.close()
             gc.unfreeze()  # what start() froze, once the processes no longer share pages
