@@ -173,3 +173,18 @@ def test_each_vehicle_half_has_a_version_no_newer_than_the_suite():
         )
     # one half at least changed in the suite's current version
     assert SUITE_VERSION in {v.version for v in VEHICLES.values()}
+
+
+@pytest.mark.parametrize("duration", [2.0, 10.0, 20.0, 90.0])
+def test_a_scaled_vehicles_t0_is_t_times_the_paper_auvs_for_every_run_length(duration):
+    # the paper AUV's run of `duration` starts its IAE at 10 s when that leaves two samples,
+    # else at 0 (config.loading); CyberShip II's run, T times as long, at T times that
+    sine = next(s for s in SCENARIOS if s.name == "sine")
+    t0 = {}
+    for name, vehicle in VEHICLES.items():
+        data = scenario_config(sine, vehicle, duration=duration)
+        cfg = parse_config({k: v for k, v in data.items() if k != "uncertainty"})
+        assert cfg.simulation.duration == pytest.approx(duration * vehicle.time_scale)
+        t0[name] = cfg.metrics.t0
+    assert t0["paper"] == (10.0 if duration > 10.0 else 0.0)
+    assert t0["cybership2"] == pytest.approx(2.0 * t0["paper"])

@@ -27,7 +27,7 @@ from __future__ import annotations
 import copy
 from dataclasses import dataclass, field
 
-from ..config import Config
+from ..config import Config, SimulationConfig
 from ..config.loading import DEFAULT_T0
 from ..metrics.options import SETTLING_BAND
 from ..metrics.rules import MAX_PEAK_ERROR
@@ -356,13 +356,22 @@ def _merge(base: dict, extra: dict) -> dict:
     return out
 
 
-def _metrics(vehicle: BenchVehicle) -> dict:
-    """``[metrics]`` of a vehicle whose scales are not 1: its IAE start t0 stretched by T, the
-    settling band's and the peak-error bound's lengths shrunk by L (the paper AUV's half
-    writes none: its values are the defaults)."""
+def _paper_t0(duration: float) -> float:
+    """The IAE start the paper AUV's run of ``duration`` [s] gets by default (the config's
+    rule: 10 s when that leaves two recorded samples, else 0)."""
+    sim = SimulationConfig()
+    latest = duration - sim.time_step * sim.record_every
+    return DEFAULT_T0 if DEFAULT_T0 <= latest * (1 + 1e-12) else 0.0
+
+
+def _metrics(vehicle: BenchVehicle, duration: float) -> dict:
+    """``[metrics]`` of a vehicle whose scales are not 1: the paper AUV's IAE start t0 for a
+    run of ``duration`` stretched by T (so a short run's is 0 as the paper AUV's is, not a
+    t0 beyond its end), the settling band's and the peak-error bound's lengths shrunk by L
+    (the paper AUV's half writes none: its values are the defaults)."""
     out: dict = {}
     if vehicle.time_scale != 1.0:
-        out["t0"] = DEFAULT_T0 * vehicle.time_scale
+        out["t0"] = _paper_t0(float(duration)) * vehicle.time_scale
     if vehicle.scale != 1.0:
         x, y, psi_deg = SETTLING_BAND
         out["settling_band"] = [x * vehicle.scale, y * vehicle.scale, psi_deg]
@@ -414,8 +423,9 @@ def scenario_config(
         },
     }
     data = _merge(data, frag)
-    if _metrics(vehicle):
-        data["metrics"] = _metrics(vehicle)
+    metrics = _metrics(vehicle, duration)
+    if metrics:
+        data["metrics"] = metrics
     if loop:
         data = _merge(data, {"loop": {"profile": vehicle.profile}})
     data["uncertainty"] = {**_spread(vehicle), **copy.deepcopy(scenario.uncertainty)}
