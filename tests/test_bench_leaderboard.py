@@ -148,3 +148,27 @@ def test_heatmap_and_report_are_written(tmp_path):
     assert lines[0].startswith("controller,cells,median_rank")
     assert lines[1].startswith("a,3,2.0")
     assert len((tmp_path / "leaderboard.csv").read_text().splitlines()) == 1 + 9
+
+
+def test_the_report_gives_each_vehicles_run_length_on_its_own_time_axis(tmp_path):
+    from auvtrack.bench import FULL
+
+    rows = _rows() + [{**r, "vehicle": "cybership2"} for r in _rows()]
+    result = BenchResult(
+        out=tmp_path,
+        size=FULL,
+        rows=rows,
+        controllers=["a", "b", "c"],
+        scenarios=["s1", "s2", "s3"],
+    )
+    write_report(result)
+    head = (tmp_path / "report.md").read_text().split("## Protocol")[0]
+    # CyberShip II flies the suite at T = 2: its runs last 180 s, the paper AUV's 90 s
+    assert "20 samples of 90 s (paper), 180 s (cybership2)" in head
+    quick = BenchResult(
+        out=tmp_path / "q", size=QUICK, rows=_rows(), controllers=["a", "b", "c"],
+        scenarios=["s1", "s2", "s3"],
+    )  # fmt: skip
+    (tmp_path / "q").mkdir()
+    write_report(quick)
+    assert "3 samples of 20 s." in (tmp_path / "q" / "report.md").read_text()
