@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import tomllib
+import warnings
 
 import numpy as np
 import pytest
@@ -203,3 +204,17 @@ def test_bad_input_exits_2_naming_the_key(capsys, tmp_path, text, message):
 def test_an_outage_after_the_run_is_warned():
     with pytest.warns(UserWarning, match=r"measurement.pose.outages\[0\]: starts at 9 s"):
         parse_config({**SHORT, "measurement": {"pose": {"outages": [[9.0, 10.0]]}}})
+
+
+@pytest.mark.parametrize("profile", ["realistic", "basin"])
+def test_a_resolved_config_with_thrusters_reads_back_under_every_profile(profile):
+    # the profile fills [actuators] beside [[thrusters]] (which keep their own dynamics);
+    # read back, that fill is the profile's, not the user's, and is accepted
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the otter's unactuated sway, beside the point here
+        data = {"vehicle": {"preset": "otter"}, "thrusters": {"preset": "otter"}}
+        cfg = parse_config({**data, "loop": {"profile": profile}})
+        again = parse_config(tomllib.loads(resolved_toml(cfg)))
+    assert again == cfg and again.loop.profile == profile
+    env = build(again).environment
+    assert env.thrusters is not None and env.actuators is env.thrusters

@@ -165,9 +165,10 @@ def parse_config(data: dict | None = None) -> Config:
 
 
 def _profile_filled(cfg: Config) -> bool:
-    """Whether ``[actuators]`` holds what the realistic loop profile fills in (a resolved
-    config read back): with thrusters it is not used, their own dynamics are."""
-    if cfg.loop.profile != "realistic":
+    """Whether ``[actuators]`` holds what the loop profile fills in (a resolved config read
+    back; "realistic" and "basin" fill the same thrusters): with thrusters it is not used,
+    their own dynamics are."""
+    if cfg.loop.profile == "ideal":
         return False
     filled = realistic_actuators(cfg.vehicle.tau_max)
     return cfg.actuators == type(cfg.actuators).model_validate(filled)
