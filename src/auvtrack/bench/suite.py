@@ -295,7 +295,8 @@ SCENARIOS: tuple[BenchScenario, ...] = (
 """Every scenario of :data:`SUITE_VERSION`, in leaderboard order."""
 
 DURATION = 90.0
-"""Simulated time of a full-size run [s], the paper's (for the paper AUV: times T times it)."""
+"""Simulated time of a full-size run of the paper AUV [s], the paper's (a vehicle's run lasts
+T times it)."""
 
 INITIAL = {"position": [-2.0, 5.0], "heading_deg": -22.5}
 """The paper's initial state (Section 4), for the paper AUV; scaled like the paths."""

@@ -32,8 +32,8 @@ def loop_settings(measurement, profile: str, vehicle, environment):
 
     ``measurement``: a :class:`~auvtrack.measurement.Measurement`, a dict of its groups
     (``{"pose": {...}, "velocity": {...}}``) or None; an ideal one is None (the true
-    state, as ``simulate`` takes it). ``profile = "realistic"`` fills the measurement when
-    it is None and the actuator dynamics of an environment that has none
+    state, as ``simulate`` takes it). ``profile = "realistic"`` or ``"basin"`` fills the
+    measurement when it is None and the actuator dynamics of an environment that has none
     (:func:`auvtrack.measurement.loop_profile` for ``vehicle``), as ``[loop] profile`` fills
     the keys a config does not give.
     """
