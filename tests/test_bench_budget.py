@@ -6,7 +6,7 @@ import json
 import pytest
 
 from auvtrack import ConfigError
-from auvtrack.bench import FULL, QUICK, BenchSize, leaderboard, run_bench
+from auvtrack.bench import FULL, QUICK, VEHICLES, BenchSize, leaderboard, run_bench
 from auvtrack.bench.report import budget_text, cell_table, overall_table
 from auvtrack.campaign.tuning.space import search_space
 
@@ -77,3 +77,16 @@ def test_budget_text():
     assert budget_text(95, 19, 1) == "95 (19 × 5 × 1)"
     assert budget_text(30, 19, 1) == "30"  # a fixed count: not a multiple of the options
     assert budget_text(None, 3, 1) == "—"
+
+
+def test_a_vehicles_tune_overrides_reach_its_studies_and_the_size_keeps_its_own():
+    from auvtrack.bench.runner import _tune_data
+    from auvtrack.campaign.tuning.settings import parse_tune
+
+    for vehicle, ratio in (("paper", 20.0), ("cybership2", 360.0)):
+        data = _tune_data(vehicle, "pid", FULL)
+        settings = parse_tune(data)
+        assert settings.max_command_ratio == ratio
+        assert (settings.samples, settings.seed) == (FULL.train_samples, FULL.seed)
+        assert data["loop"] == {"profile": VEHICLES[vehicle].profile}
+        assert data["simulation"]["duration"] == FULL.duration * VEHICLES[vehicle].time_scale

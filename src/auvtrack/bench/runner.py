@@ -81,7 +81,8 @@ class BenchSize:
     eval_samples : int
         Held-out samples per scenario (the evaluation stream).
     duration : float
-        Simulated time of every run [s].
+        Simulated time of every run of the paper AUV [s]; a vehicle's runs last T times it
+        (:attr:`~.suite.BenchVehicle.time_scale`: 2 x 90 s on CyberShip II in :data:`FULL`).
     trials_per_dimension : int, optional
         The tuning budget per searched option: a controller with d searched options gets
         ``trials_per_dimension`` x d finished trials per study, so that a 19-dimensional
