@@ -154,17 +154,26 @@ def test_the_report_gives_each_vehicles_run_length_on_its_own_time_axis(tmp_path
     from auvtrack.bench import FULL
 
     rows = _rows() + [{**r, "vehicle": "cybership2"} for r in _rows()]
+    rows = [{**r, "scenario": {"s1": "figure8"}.get(r["scenario"], r["scenario"])} for r in rows]
     result = BenchResult(
         out=tmp_path,
         size=FULL,
         rows=rows,
         controllers=["a", "b", "c"],
-        scenarios=["s1", "s2", "s3"],
+        scenarios=["figure8", "s2", "s3"],
     )
     write_report(result)
-    head = (tmp_path / "report.md").read_text().split("## Protocol")[0]
+    text = (tmp_path / "report.md").read_text()
+    head = text.split("## Protocol")[0]
     # CyberShip II flies the suite at T = 2: its runs last 180 s, the paper AUV's 90 s
     assert "20 samples of 90 s (paper), 180 s (cybership2)" in head
+    # a scenario's description is the paper AUV's: on CyberShip II its scales are said
+    figure = "a Gerono figure-8, 12 m half-length, one figure in 90 s"
+    assert f"### figure8 on paper: {figure}\n" in text
+    assert (
+        f"### figure8 on cybership2: {figure} (the paper AUV's; here lengths x 0.3, times x 2)"
+        in text
+    )
     quick = BenchResult(
         out=tmp_path / "q", size=QUICK, rows=_rows(), controllers=["a", "b", "c"],
         scenarios=["s1", "s2", "s3"],

@@ -171,6 +171,16 @@ def _spread_text(tuned: dict) -> str:
     )
 
 
+def _described(text: str, vehicle: str) -> str:
+    """A scenario's description (written for the paper AUV) on ``vehicle``: with its scales
+    when they are not 1, since its numbers (a 10 m radius, a figure in 90 s) are not this
+    vehicle's."""
+    v = VEHICLES.get(vehicle)
+    if not text or v is None or (v.scale, v.time_scale) == (1.0, 1.0):
+        return text
+    return f"{text} (the paper AUV's; here lengths x {v.scale:g}, times x {v.time_scale:g})"
+
+
 def _run_lengths(size) -> str:
     """How long a run lasts: ``size.duration`` on each vehicle's time axis (times its T),
     by vehicle when they differ ("90 s (paper), 180 s (cybership2)")."""
@@ -241,7 +251,7 @@ def _blocks(result, board: dict, heatmap: Path) -> list[tuple]:
     B.append(("table", *overall_table(board["overall"])))
     B.append(("img", heatmap, "Each controller's score relative to the best of each scenario"))
     for (v, s), cell in board["cells"].items():
-        B.append(("h3", f"{s} on {v}: {described.get(s, '')}"))
+        B.append(("h3", f"{s} on {v}: {_described(described.get(s, ''), v)}"))
         B.append(("table", *cell_table(cell)))
     if result.left_out:
         B.append(("h2", "Scenarios left out"))
