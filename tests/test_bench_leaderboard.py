@@ -181,3 +181,24 @@ def test_the_report_gives_each_vehicles_run_length_on_its_own_time_axis(tmp_path
     (tmp_path / "q").mkdir()
     write_report(quick)
     assert "3 samples of 20 s." in (tmp_path / "q" / "report.md").read_text()
+
+
+def test_the_report_writes_every_tune_override_of_a_vehicle(tmp_path, monkeypatch):
+    import dataclasses
+
+    from auvtrack.bench import FULL, VEHICLES
+
+    cs2 = VEHICLES["cybership2"]
+    tune = {**cs2.tune, "objective": "q90"}  # a text value beside the number
+    monkeypatch.setitem(VEHICLES, "cybership2", dataclasses.replace(cs2, tune=tune))
+    rows = _rows() + [{**r, "vehicle": "cybership2"} for r in _rows()]
+    result = BenchResult(
+        out=tmp_path, size=FULL, rows=rows, controllers=["a", "b", "c"],
+        scenarios=["s1", "s2", "s3"],
+    )  # fmt: skip
+    write_report(result)
+    text = (tmp_path / "report.md").read_text()
+    assert (
+        "cybership2 (lengths x 0.3, times x 2, tune.max_command_ratio = 360, "
+        "tune.objective = q90)" in text
+    )

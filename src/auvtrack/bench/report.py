@@ -171,6 +171,13 @@ def _spread_text(tuned: dict) -> str:
     )
 
 
+def _value(value) -> str:
+    """A ``[tune]`` value as the report writes it: a number by ``:g``, anything else (an
+    objective "q90", a profile) as it is."""
+    is_number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    return f"{value:g}" if is_number else str(value)
+
+
 def _described(text: str, vehicle: str) -> str:
     """A scenario's description (written for the paper AUV) on ``vehicle``: with its scales
     when they are not 1, since its numbers (a 10 m radius, a figure in 90 s) are not this
@@ -294,7 +301,7 @@ def _blocks(result, board: dict, heatmap: Path) -> list[tuple]:
             "Vehicles: "
             + "; ".join(
                 f"{v.name} (lengths x {v.scale:g}, times x {v.time_scale:g}"
-                + "".join(f", tune.{k} = {val:g}" for k, val in v.tune.items())
+                + "".join(f", tune.{k} = {_value(val)}" for k, val in v.tune.items())
                 + ")"
                 for v in VEHICLES.values()
                 if v.name in size.vehicles
