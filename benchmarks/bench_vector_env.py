@@ -80,14 +80,14 @@ def other_single_rate(src: str, argv: list[str]) -> float:
 
 
 def main() -> None:
+    from auvtrack.measurement import PROFILES
+
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[1, 16, 64, 256])
     ap.add_argument("--seconds", type=float, default=2.0, help="timing per case [s]")
     ap.add_argument("--substeps", type=int, default=10, help="RK4 steps per action")
     ap.add_argument("--threads", action="store_true", help="numba's threads over vehicles")
-    ap.add_argument(
-        "--loop-profile", default="ideal", choices=("ideal", "realistic"), help="the loop"
-    )
+    ap.add_argument("--loop-profile", default="ideal", choices=PROFILES, help="the loop")
     ap.add_argument(
         "--single-src",
         metavar="DIR",

@@ -1,6 +1,7 @@
 """Constrained robust tuning (issue 16 §3): constraints, objective, budget, seeds, held out."""
 
 import csv
+import json
 import math
 
 import pytest
@@ -214,3 +215,6 @@ def test_the_loop_profile_of_tune_is_written_into_the_trials_config(tmp_path):
     ideal = {**data, "loop": {"profile": "ideal"}}
     res = tune(ideal, "pid", 1, tmp_path / "own", workers=1)
     assert res["spec"].base["loop"]["profile"] == "ideal"
+    # and the study records and reports the profile its trials ran under, not the default
+    assert res["settings"].profile == "ideal"
+    assert json.loads((tmp_path / "own" / "tune.json").read_text())["tune"]["profile"] == "ideal"

@@ -21,7 +21,7 @@ of Li, Wang and Ma (2023) and the documented choices of docs/design.md §3)::
                     gain [N/m, N/m, N m/m], n_components, min_frequency, max_frequency
     [disturbance]   enabled, file (CSV t,X,Y,N), frame = "body" | "inertial"
     [actuators]     time_constant [s], rate_limit [N/s, N/s, N m/s] (0 = none), tau_max
-    [loop]          profile = "ideal" | "realistic" (fills the keys not given, cited)
+    [loop]          profile = "ideal" | "realistic" | "basin" (fills the keys not given, cited)
     [measurement.pose], [measurement.velocity]
                     rate [Hz], delay [s], noise_std, correlation_time [s],
                     dropout_probability, outages = [[start, stop], ...] [s]

@@ -193,6 +193,10 @@ def tune(
     tune_table = data.get("tune", {}) or {}
     file_profile = (data.get("loop", {}) or {}).get("profile")
     profile = settings.profile if "profile" in tune_table or file_profile is None else None
+    if profile is None:
+        # the file's own [loop] profile runs the trials: the study records and reports it,
+        # not the [tune] default it did not use
+        settings = dataclasses.replace(settings, profile=str(file_profile))
     spec = study_spec(data, controller, duration, profile=profile)
     kind, fixed = spec.controllers[controller]
     space = search_space(kind)
