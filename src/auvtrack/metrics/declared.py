@@ -40,6 +40,13 @@ class Context:
     computed: dict = field(default_factory=dict, compare=False, repr=False)
     """Intermediate series shared by several metrics of one Result, computed once."""
 
+    def once(self, key: str, compute: Callable[[], object]):
+        """``compute()``, called on the first request for ``key`` and then shared: a value
+        several metrics of one Result read (ise for ise and rms, the track metrics' pairs)."""
+        if key not in self.computed:
+            self.computed[key] = compute()
+        return self.computed[key]
+
     def track_errors(self, res) -> np.ndarray:
         """:func:`.series.track_errors` of ``res``, computed on the first call (the six
         along- and cross-track metrics share them; 12 recomputations took 0.6 s of a
@@ -139,7 +146,7 @@ DECLARED = (
         "ise",
         "{u}^2 s",
         "integral of eta_e^2 from t0",
-        lambda res, ctx: series.ise(res, ctx.t0),
+        lambda res, ctx: ctx.once("ise", lambda: series.ise(res, ctx.t0)),
         "trapezoid of e^2 over the samples with t >= t0",
         (("ise", 3),),
         window="t0",
@@ -157,7 +164,7 @@ DECLARED = (
         "rms",
         "{u}",
         "root mean square of eta_e from t0",
-        lambda res, ctx: series.rms(res, ctx.t0),
+        lambda res, ctx: series.rms(res, ctx.t0, ctx.once("ise", lambda: series.ise(res, ctx.t0))),
         "sqrt(ise / (t_last - first t >= t0))",
         (("ise", 3),),
         window="t0",
@@ -196,7 +203,9 @@ DECLARED = (
         "-",
         "comprehensive error z = ||eta_e|| (Fig. 5) at the last sample, metres and radians "
         "combined",
-        lambda res, ctx: float(series.comprehensive_error(res)[-1]),
+        # the norm of the last row alone: the same sum of three squares as the last row of
+        # comprehensive_error's (tests/test_metrics_summary.py)
+        lambda res, ctx: float(np.linalg.norm(res.eta_e[-1:], axis=1)[0]),
         "e of the last sample",
         (("elast", 3),),
         per_channel=False,
@@ -278,7 +287,10 @@ DECLARED = (
             unit,
             f"{text} of the {which}-track error from t0: eta - eta_d in the path-tangential "
             f"frame at eta_d, along the reference's velocity ({sign})",
-            lambda res, ctx, f=fn, i=col: float(f(res, ctx.t0, ctx.track_errors(res))[i]),
+            # along and cross come from one call (both columns), shared
+            lambda res, ctx, f=fn, i=col: float(
+                ctx.once(f.__name__, lambda: f(res, ctx.t0, ctx.track_errors(res)))[i]
+            ),
             how,
             fields,
             window="t0",

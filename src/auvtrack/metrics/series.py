@@ -25,41 +25,88 @@ def _window(res, t0: float):
         raise ConfigError(
             f"t0: {t0} s leaves fewer than two samples (run ends at {res.t[-1]:.3f} s)"
         )
-    return res.t[mask], mask
+    # on a sorted grid the window is the tail: a slice selects the same samples as the
+    # mask without copying every series it indexes
+    k0 = int(np.argmax(mask))
+    rows = slice(k0, None) if mask[k0:].all() else mask
+    return res.t[rows], rows
+
+
+def _at(a: np.ndarray, rows) -> np.ndarray:
+    """``a[rows]`` of the window's ``rows``, C-ordered like the copy a boolean mask makes
+    (a view when it already is): the sums below then add in the same order whatever the
+    layout of the Result's arrays."""
+    return np.ascontiguousarray(a[rows])
+
+
+def _column_sums(y: np.ndarray) -> np.ndarray:
+    """``y.sum(axis=0)`` of a (n, k) array, the same bits, faster.
+
+    numpy adds the rows of a C-ordered (n, k) array one after another (sample order, not
+    pairwise: the summed axis is not the contiguous one), in an inner loop of k elements
+    per row. A running sum along each contiguous column adds in that same order, about
+    four times faster for k = 3. Any other array is summed by numpy as before.
+    """
+    if y.ndim != 2 or not y.flags.c_contiguous or y.shape[0] == 0:
+        return y.sum(axis=0)
+    return np.cumsum(np.ascontiguousarray(y.T), axis=1)[:, -1]
+
+
+def _column_max(y: np.ndarray) -> np.ndarray:
+    """``np.max(y, axis=0)`` of a (n, k) array over contiguous columns (a maximum does
+    not depend on the order; NaN propagates as in numpy's)."""
+    if y.ndim != 2 or y.shape[0] == 0:
+        return np.max(y, axis=0)
+    return np.max(np.ascontiguousarray(y.T), axis=1)
 
 
 def _integral(t, y):
-    return np.trapezoid(y, t, axis=0)
+    """np.trapezoid(y, t, axis=0), the same bits: for a C-ordered (n, k) ``y`` the same
+    products, d (y[i+1] + y[i]) / 2, each column summed in sample order as numpy sums the
+    rows (see :func:`_column_sums`), computed on contiguous columns in place: two
+    temporary arrays instead of five."""
+    y = np.asarray(y)
+    if y.ndim != 2 or not y.flags.c_contiguous or y.shape[0] < 2:
+        return np.trapezoid(y, t, axis=0)
+    cols = np.ascontiguousarray(y.T)
+    v = cols[:, 1:] + cols[:, :-1]
+    v *= np.diff(t)
+    v /= 2.0
+    return np.cumsum(v, axis=1, out=v)[:, -1].copy()
 
 
 def iae(res, t0: float = 10.0) -> np.ndarray:
     """Eq. (48): integral of |eta_e| from t0 to the end, per channel; (3,) [m s, m s, rad s]."""
     t, m = _window(res, t0)
-    return _integral(t, np.abs(res.eta_e[m]))
+    return _integral(t, np.abs(_at(res.eta_e, m)))
 
 
 def ise(res, t0: float = 10.0) -> np.ndarray:
     """Integral of eta_e^2 per channel; (3,) [m^2 s, m^2 s, rad^2 s]."""
     t, m = _window(res, t0)
-    return _integral(t, res.eta_e[m] ** 2)
+    return _integral(t, _at(res.eta_e, m) ** 2)
 
 
 def itae(res, t0: float = 10.0) -> np.ndarray:
     """Integral of t |eta_e| per channel; (3,) [m s^2, m s^2, rad s^2]."""
     t, m = _window(res, t0)
-    return _integral(t, t[:, None] * np.abs(res.eta_e[m]))
+    return _integral(t, t[:, None] * np.abs(_at(res.eta_e, m)))
 
 
-def rms(res, t0: float = 10.0) -> np.ndarray:
-    """Root mean square of eta_e per channel over [t0, end]; (3,) [m, m, rad]."""
+def rms(res, t0: float = 10.0, ise_t0: np.ndarray | None = None) -> np.ndarray:
+    """Root mean square of eta_e per channel over [t0, end]; (3,) [m, m, rad].
+
+    ``ise_t0``: :func:`ise` of ``res`` from ``t0`` when the caller has it (the summary
+    computes it once for both)."""
     t, m = _window(res, t0)
-    return np.sqrt(_integral(t, res.eta_e[m] ** 2) / (t[-1] - t[0]))
+    sq = _integral(t, _at(res.eta_e, m) ** 2) if ise_t0 is None else ise_t0
+    return np.sqrt(sq / (t[-1] - t[0]))
 
 
 def peak(res, t0: float = 10.0) -> np.ndarray:
     """max |eta_e| per channel over [t0, end]; (3,) [m, m, rad]."""
     _, m = _window(res, t0)
-    return np.max(np.abs(res.eta_e[m]), axis=0)
+    return _column_max(np.abs(_at(res.eta_e, m)))
 
 
 def track_errors(res) -> np.ndarray:
@@ -90,21 +137,21 @@ def track_iae(res, t0: float = 10.0, errors: np.ndarray | None = None) -> np.nda
     ``errors``: :func:`track_errors` of ``res`` when the caller has them already
     (:func:`~.summary.summary` computes them once for its six track metrics)."""
     t, m = _window(res, t0)
-    return _integral(t, np.abs(_track(res, errors)[m]))
+    return _integral(t, np.abs(_at(_track(res, errors), m)))
 
 
 def track_rms(res, t0: float = 10.0, errors: np.ndarray | None = None) -> np.ndarray:
     """Root mean square of the along-track and cross-track errors over [t0, end]; (2,) [m].
     ``errors`` as for :func:`track_iae`."""
     t, m = _window(res, t0)
-    return np.sqrt(_integral(t, _track(res, errors)[m] ** 2) / (t[-1] - t[0]))
+    return np.sqrt(_integral(t, _at(_track(res, errors), m) ** 2) / (t[-1] - t[0]))
 
 
 def track_peak(res, t0: float = 10.0, errors: np.ndarray | None = None) -> np.ndarray:
     """max |along-track| and |cross-track| error over [t0, end]; (2,) [m]. ``errors`` as
     for :func:`track_iae`."""
     _, m = _window(res, t0)
-    return np.max(np.abs(_track(res, errors)[m]), axis=0)
+    return _column_max(np.abs(_at(_track(res, errors), m)))
 
 
 def comprehensive_error(res) -> np.ndarray:
@@ -129,7 +176,7 @@ def control_energy(res, t0: float = 0.0) -> float:
     (:mod:`auvtrack.sim.accumulate`), which reads the same applied input.
     """
     t, m = _window(res, t0)
-    return float(_integral(t, np.sum(res.tau[m] ** 2, axis=1)))
+    return float(_integral(t, np.sum(_at(res.tau, m) ** 2, axis=1)))
 
 
 def saturation_fraction(res, t0: float = 0.0, *, tol: float = _TOL_SAT) -> np.ndarray:
@@ -137,7 +184,9 @@ def saturation_fraction(res, t0: float = 0.0, *, tol: float = _TOL_SAT) -> np.nd
     _, m = _window(res, t0)
     # eq. (2)'s output: the applied input, unless actuator dynamics lag behind it
     tau_sat = res.environment.get("tau_sat", res.tau) if res.environment else res.tau
-    return np.mean(np.abs(res.tau_cmd[m] - tau_sat[m]) > tol, axis=0)
+    beyond = np.abs(_at(res.tau_cmd, m) - _at(tau_sat, m)) > tol
+    # the mean of 0/1 samples: an exact count over the number of samples, as np.mean's
+    return np.count_nonzero(beyond, axis=0) / beyond.shape[0]
 
 
 def _settled_from(res, band) -> np.ndarray:
@@ -245,10 +294,10 @@ def command_variation(res, t0: float | None = None) -> np.ndarray:
     records are summed (a lower bound of the loop's, which sees every step)."""
     if t0 is None:
         span = res.t[-1] - res.t[0]
-        return np.sum(_command_steps(res), axis=0) / span
+        return _column_sums(_command_steps(res)) / span
     t, mask = _window(res, t0)
-    d = np.abs(np.diff(res.tau_cmd[mask], axis=0))
-    return np.sum(np.where(np.isfinite(d), d, 0.0), axis=0) / (t[-1] - t[0])
+    d = np.abs(np.diff(_at(res.tau_cmd, mask), axis=0))
+    return _column_sums(np.where(np.isfinite(d), d, 0.0)) / (t[-1] - t[0])
 
 
 def command_rate_peak(res, control_period=None) -> np.ndarray:
@@ -258,4 +307,4 @@ def command_rate_peak(res, control_period=None) -> np.ndarray:
     next. ``control_period`` [s], default the run's controller ``sample_time``."""
     tc = control_period_of(res) if control_period is None else float(control_period)
     dt = np.maximum(np.diff(res.t), tc)
-    return np.max(_command_steps(res) / dt[:, None], axis=0)
+    return _column_max(_command_steps(res) / dt[:, None])
