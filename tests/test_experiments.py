@@ -157,7 +157,8 @@ def test_divergence_and_missing_controller_are_recorded(tmp_path, monkeypatch):
         return real(controller, **kw)
 
     monkeypatch.setattr(runs_module, "paper", fragile)
-    tab = reproduce(tmp_path, duration=11.5, progress=False, runs=runs)
+    # in this process: worker processes would not see the patch
+    tab = reproduce(tmp_path, duration=11.5, progress=False, runs=runs, workers=1)
     recs = tab["runs"]
     assert recs["proposed"]["status"] == "ok"
     assert recs["b-orl"]["status"] == "unavailable"

@@ -32,10 +32,12 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .._validation import scalar, steps
+from ..controllers import CONTROLLERS
 from ..io import FolderLock
 from ..plots import LABELS, comprehensive_error_figure, paper_figures, save
 from . import reading
 from .findings import findings
+from .pool import RunPool
 from .report import write_report
 from .runs import (
     ABLATION_ROWS,
@@ -68,6 +70,40 @@ PAPER_TIME_STEP = 0.001  # [s], docs/design.md §3
 
 
 # --------------------------------------------------------------------------- main
+def _paper_figures(records: dict, results: dict, runs, out: Path) -> list[Path]:
+    """Figs. 2-11 and the all-controllers figure of the kept Results (paper, noise and
+    classical groups, by run name)."""
+
+    def pick(group_names):
+        return {records[n]["label"]: results[n] for n in group_names if n in results}
+
+    nominal = pick(["proposed", "l-orl", "b-orl"])
+    noisy = pick(["proposed+noise", "l-orl+noise", "b-orl+noise"])
+    figs = paper_figures(nominal, noisy, out)
+    everyone = pick([spec.name for spec in runs if spec.group in ("paper", "classical")])
+    if everyone:
+        figs.append(
+            save(
+                comprehensive_error_figure(
+                    everyone, title="All controllers: comprehensive tracking error z (no noise)"
+                ),
+                out / "extra_all_controllers_z.png",
+            )
+        )
+    return figs
+
+
+def _load_controllers(runs) -> None:
+    """Import the controller class of every run here. The figures' colours are those of the
+    classes this process has loaded (:data:`auvtrack.plots.style.COLORS`); with the runs in
+    worker processes, nothing else would load them."""
+    for kind in dict.fromkeys(spec.controller for spec in runs):
+        try:
+            CONTROLLERS.get(kind)
+        except Exception:  # noqa: BLE001, S110 - the run itself records why it cannot run
+            pass
+
+
 def _progress(enabled: bool, total: int):
     if not enabled:
         return None
@@ -119,7 +155,9 @@ def reproduce(
         Also tune every controller with this many trials and add the "tuned equally"
         table beside Table 1 (:mod:`auvtrack.experiments.tuned`).
     workers : int, optional
-        Worker processes of the tuning (default: all CPUs).
+        Worker processes of the runs (:class:`~.pool.RunPool`: the runs are independent,
+        each record is written as its run finishes) and of the tuning; default all CPUs.
+        1 runs everything in this process, one run after another.
 
     Returns
     -------
@@ -148,6 +186,10 @@ def reproduce(
         )
 
 
+_FIGURE_GROUPS = ("paper", "noise", "classical")
+"""The groups whose Results the paper's figures draw."""
+
+
 def _reproduce(
     out: Path,
     *,
@@ -160,42 +202,65 @@ def _reproduce(
     workers: int | None,
 ):
     t0 = IAE_T0 if duration > IAE_T0 + 1.0 else 0.0
-    records, results, kept = {}, {}, {}
-    record_files: list[Path] = []
+    runs = tuple(runs)
+    keep = [spec.group in _FIGURE_GROUPS or reading.keeps(spec) for spec in runs]
+    # the paper's figures are drawn here as soon as their runs are in, while the workers
+    # run the rest
+    awaited = {i for i, spec in enumerate(runs) if spec.group in _FIGURE_GROUPS}
+    got: dict = {}
+    record_files: list = [None] * len(runs)
+    _load_controllers(runs)
+    figs: list[Path] | None = None
     bar = _progress(progress, len(runs))
     task = None
     if bar is not None:
         bar.start()
         task = bar.add_task("", total=len(runs))
 
-    def run_extra(spec):
-        # a run the closer reading asks for counts on the bar like the others: the bar ends
-        # at the number of runs the report says finished
+    def on_done(i: int, rec: dict) -> None:
+        # as each run finishes (a thread of the pool's): its record on disk, the bar on
+        record_files[i] = _write_record(out, rec)
         if bar is not None:
-            bar.update(task, total=bar.tasks[0].total + 1, description=spec.name)
-        rec, res = run_one(spec, duration=duration, seed=seed, t0=t0)
-        record_files.append(_write_record(out, rec))
-        if bar is not None:
-            bar.advance(task)
-        return rec, res
+            bar.update(task, description=rec["name"], advance=1)
 
-    try:
-        for spec in runs:
+    def arrived() -> tuple[dict, dict]:
+        recs = {runs[i].name: got[i][0] for i in sorted(got)}
+        res = {runs[i].name: got[i][1] for i in sorted(got) if runs[i].group in _FIGURE_GROUPS}
+        return recs, {k: v for k, v in res.items() if v is not None}
+
+    with RunPool(workers, duration=duration, seed=seed, t0=t0) as pool:
+
+        def run_extra(spec):
+            # a run the closer reading asks for counts on the bar like the others: the bar
+            # ends at the number of runs the report says finished
             if bar is not None:
-                bar.update(task, description=spec.name)
-            rec, res = run_one(spec, duration=duration, seed=seed, t0=t0)
-            records[spec.name] = rec
+                bar.update(task, total=bar.tasks[0].total + 1, description=spec.name)
+            rec, res = pool.one(spec)
             record_files.append(_write_record(out, rec))
-            if res is not None and spec.group in ("paper", "noise", "classical"):
-                results[spec.name] = res
-            if res is not None and reading.keeps(spec):
-                kept[spec.name] = res
             if bar is not None:
                 bar.advance(task)
-        rd = reading.analyse(records, kept, runs=runs, run_extra=run_extra, out=out)
-    finally:
-        if bar is not None:
-            bar.stop()
+            return rec, res
+
+        try:
+            for i, rec, res in pool.finished(runs, keep, on_done):
+                got[i] = (rec, res)
+                awaited.discard(i)
+                if figs is None and not awaited:
+                    figs = _paper_figures(*arrived(), runs, out)
+            records, results = arrived()
+            kept = {
+                runs[i].name: got[i][1]
+                for i in sorted(got)
+                if got[i][1] is not None and reading.keeps(runs[i])
+            }
+            got.clear()
+            if figs is None:
+                figs = _paper_figures(records, results, runs, out)
+            results.clear()
+            rd = reading.analyse(records, kept, runs=runs, run_extra=run_extra, out=out)
+        finally:
+            if bar is not None:
+                bar.stop()
     kept.clear()
     sim_time = time.perf_counter() - start
 
@@ -229,24 +294,7 @@ def _reproduce(
     }
     md = {name: write_table(out, name, tables[name], cols) for name, cols in columns.items()}
 
-    def pick(group_names):
-        return {records[n]["label"]: results[n] for n in group_names if n in results}
-
-    nominal = pick(["proposed", "l-orl", "b-orl"])
-    noisy = pick(["proposed+noise", "l-orl+noise", "b-orl+noise"])
-    figs = paper_figures(nominal, noisy, out)
-    everyone = pick([spec.name for spec in runs if spec.group in ("paper", "classical")])
-    if everyone:
-        figs.append(
-            save(
-                comprehensive_error_figure(
-                    everyone, title="All controllers: comprehensive tracking error z (no noise)"
-                ),
-                out / "extra_all_controllers_z.png",
-            )
-        )
-    figs += rd["figures"]
-    results.clear()
+    figs = [*figs, *rd["figures"]]
     if tuned_trials:
         tables["tuned"], md["tuned"] = tuned_table(
             out, duration=duration, seed=seed, trials=tuned_trials, workers=workers

@@ -1,0 +1,115 @@
+"""The runs of a reproduction on worker processes: the same records as one after another,
+each handed over (and written) as it finishes, and a killed reproduction leaves them."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+
+from auvtrack.experiments.pool import RunPool
+from auvtrack.experiments.runs import RUNS
+
+SPECS = [s for s in RUNS if s.name in ("proposed", "pid", "b-orl+noise", "sensitivity-01")]
+ARGS = {"duration": 11.5, "seed": 0, "t0": 0.0}
+
+
+def _finished(workers: int, keep):
+    handed = []
+    with RunPool(workers, **ARGS) as pool:
+        out = list(pool.finished(SPECS, keep, lambda i, rec: handed.append((i, rec["name"]))))
+    return out, handed
+
+
+def test_worker_processes_give_the_records_of_runs_one_after_another():
+    assert len(SPECS) == 4
+    keep = [True, False, True, False]
+    here, handed_here = _finished(1, keep)
+    there, handed_there = _finished(2, keep)
+    assert [i for i, _, _ in here] == [0, 1, 2, 3]  # one after another: in order
+    assert sorted(i for i, _, _ in there) == [0, 1, 2, 3]
+    # every run handed over once, before it is yielded
+    assert sorted(handed_there) == [(i, s.name) for i, s in enumerate(SPECS)]
+    assert handed_here == [(i, s.name) for i, s in enumerate(SPECS)]
+    by_index = {i: (rec, res) for i, rec, res in there}
+    for i, rec, res in here:
+        other, other_res = by_index[i]
+        assert rec["status"] == "ok" and rec["name"] == SPECS[i].name
+        assert {**rec, "wall_time_s": 0} == {**other, "wall_time_s": 0}
+        assert list(rec) == list(other)
+        # a Result comes back only when kept, and it is the same run
+        assert (res is None, other_res is None) == (not keep[i], not keep[i])
+        if keep[i]:
+            assert (res.eta == other_res.eta).all() and (res.tau == other_res.tau).all()
+    assert there[0][1]["metrics"]["iae_x"] > 0
+
+
+def test_a_worker_count_must_be_positive():
+    with pytest.raises(ValueError, match="workers"):
+        RunPool(0, **ARGS)
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        text = (task / "children").read_text().split()
+        out += [int(c) for c in text]
+    return out
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_a_killed_reproduction_leaves_the_finished_records(tmp_path):
+    script = tmp_path / "reproduce.py"
+    script.write_text(
+        textwrap.dedent(
+            """
+            import sys
+            from auvtrack.experiments import reproduce
+
+            if __name__ == "__main__":
+                reproduce(sys.argv[1], duration=11.5, progress=False, workers=2)
+            """
+        )
+    )
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, str(script), str(out)], env=os.environ.copy())
+    try:
+        deadline = time.monotonic() + 300  # a guard only: the test waits for files
+        while len(list((out / "runs").glob("*.json"))) < 3:
+            assert proc.poll() is None, "the reproduction ended before it was killed"
+            assert time.monotonic() < deadline, "no three records in 300 s"
+            time.sleep(0.05)
+        workers = _children(proc.pid)
+        assert len(workers) >= 2
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    written = sorted((out / "runs").glob("*.json"))
+    assert len(written) >= 3
+    names = {s.name for s in RUNS}
+    for path in written:  # each record whole: written atomically
+        rec = json.loads(path.read_text())
+        assert rec["name"] == path.stem and rec["name"] in names
+        assert rec["status"] == "ok" and rec["metrics"]["iae_x"] > 0
+    # the worker processes die with the reproduction (PR_SET_PDEATHSIG)
+    deadline = time.monotonic() + 60
+    while any(_alive(w) for w in workers):
+        assert time.monotonic() < deadline, "worker processes outlived the reproduction"
+        time.sleep(0.05)
