@@ -17,8 +17,8 @@ Lines: ``import auvtrack``; ``auvtrack --help``; ``auvtrack run`` of the paper s
 its figures and with ``--no-figures``; ``simulate()`` warm against the hand-written numba
 loop of the same arithmetic (benchmarks/handwritten.py) in one process; a 40-case noisy
 ``auvtrack sweep -j 2`` against 40 warm ``simulate()`` back to back in one process; with
-``--reproduce`` a warm ``auvtrack reproduce``; with ``--cold`` the PID pair's first run on an
-empty JIT cache (CPU seconds).
+``--reproduce`` a warm ``auvtrack reproduce`` (wall, and CPU of the command with its worker
+processes); with ``--cold`` the PID pair's first run on an empty JIT cache (CPU seconds).
 """
 
 from __future__ import annotations
@@ -122,10 +122,13 @@ def measurements(
         ),
     }
     if args.reproduce:
-        lines["auvtrack reproduce, warm [s]"] = (
-            "<= 15",
-            15.0,
-            lambda env: _wall([*cli, "reproduce", "--out", str(tmp / "rep")], env),
+        # the 70 runs on the default workers (all cores); CPU: the command and its workers
+        rep = [*cli, "reproduce", "--out", str(tmp / "rep"), "--no-progress"]
+        lines["auvtrack reproduce, warm [s]"] = ("<= 15", 15.0, lambda env: _wall(rep, env))
+        lines["auvtrack reproduce, warm, CPU [s]"] = (
+            "(no target)",
+            float("inf"),
+            lambda env: _child_cpu(rep, env),
         )
     return lines
 
