@@ -73,7 +73,11 @@ def _alive(pid: int) -> bool:
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
-def test_a_killed_reproduction_leaves_the_finished_records(tmp_path):
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT])
+def test_a_killed_reproduction_leaves_the_finished_records(tmp_path, sig):
+    """SIGKILL: the workers die with it. SIGINT (Ctrl-C): the runs under way finish, their
+    records are written, the process ends (it used to wait forever for a Result that a
+    killed worker had half sent)."""
     script = tmp_path / "reproduce.py"
     script.write_text(
         textwrap.dedent(
@@ -96,8 +100,8 @@ def test_a_killed_reproduction_leaves_the_finished_records(tmp_path):
             time.sleep(0.05)
         workers = _children(proc.pid)
         assert len(workers) >= 2
-        proc.send_signal(signal.SIGKILL)
-        proc.wait(timeout=60)
+        proc.send_signal(sig)
+        assert proc.wait(timeout=60) != 0
     finally:
         if proc.poll() is None:
             proc.kill()
@@ -108,7 +112,8 @@ def test_a_killed_reproduction_leaves_the_finished_records(tmp_path):
         rec = json.loads(path.read_text())
         assert rec["name"] == path.stem and rec["name"] in names
         assert rec["status"] == "ok" and rec["metrics"]["iae_x"] > 0
-    # the worker processes die with the reproduction (PR_SET_PDEATHSIG)
+    assert not list((out / "runs").glob(".*.tmp"))
+    # the worker processes end with the reproduction (PR_SET_PDEATHSIG on a kill)
     deadline = time.monotonic() + 60
     while any(_alive(w) for w in workers):
         assert time.monotonic() < deadline, "worker processes outlived the reproduction"

@@ -21,7 +21,7 @@ import queue
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor
 
-from .._workers import process_pool, stop_pool
+from .._workers import process_pool
 from .runs import RunSpec, run_one
 
 __all__ = ["RunPool", "run_kept"]
@@ -63,10 +63,14 @@ class RunPool:
         self.close()
 
     def close(self) -> None:
-        """Stop the worker processes (at once: an interrupted reproduction has nothing more
-        to wait for; a finished one has nothing left to run)."""
+        """Stop the worker processes: the runs not started are cancelled, those running
+        finish (a fraction of a second each) and their records are written.
+
+        Not killed as a sweep's workers are (:func:`auvtrack._workers.stop_pool`): a worker
+        killed while it sends a Result back (30 MB) leaves the pool's result thread waiting
+        for the rest of the message, and the interpreter waits for that thread at exit."""
         if self._pool is not None:
-            stop_pool(self._pool)
+            self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
 
     def _executor(self) -> ProcessPoolExecutor:
