@@ -112,7 +112,10 @@ def test_a_killed_reproduction_leaves_the_finished_records(tmp_path, sig):
         rec = json.loads(path.read_text())
         assert rec["name"] == path.stem and rec["name"] in names
         assert rec["status"] == "ok" and rec["metrics"]["iae_x"] > 0
-    assert not list((out / "runs").glob(".*.tmp"))
+    if sig != signal.SIGKILL:
+        # Ctrl-C lets each write finish; a SIGKILL can land inside one and leave its
+        # temporary file (never a half-written record: the rename is what publishes it)
+        assert not list((out / "runs").glob(".*.tmp"))
     # the worker processes end with the reproduction (PR_SET_PDEATHSIG on a kill)
     deadline = time.monotonic() + 60
     while any(_alive(w) for w in workers):

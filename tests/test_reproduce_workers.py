@@ -57,13 +57,13 @@ def differences(a: Path, b: Path) -> list[str]:
 
 
 def test_worker_processes_write_what_one_process_writes(short_reproduction, tmp_path):
-    pooled, result = short_reproduction  # the default: a worker process per CPU
-    serial = tmp_path / "serial"
-    alone = reproduce(serial, duration=12.0, progress=False, workers=1)
+    serial, alone = short_reproduction  # the default: one run after another, in-process
+    pooled = tmp_path / "pooled"
+    result = reproduce(pooled, duration=12.0, progress=False, workers=2)
     assert len(list(pooled.glob("runs/*.json"))) == len(alone["runs"]) >= len(RUNS)
     assert len(list(pooled.glob("*.png"))) >= 13
     assert differences(pooled, serial) == []
     # the folder comparison can fail: a changed table or record shows
-    (serial / "table1.csv").write_text((serial / "table1.csv").read_text() + "\n")
+    (pooled / "table1.csv").write_text((pooled / "table1.csv").read_text() + "\n")
     assert differences(pooled, serial) == ["table1.csv"]
     assert [r["run"] for r in result["table1"]] == [r["run"] for r in alone["table1"]]

@@ -20,6 +20,7 @@ import dataclasses
 import gc
 import inspect
 import math
+import os
 import sys
 import tempfile
 import time
@@ -621,7 +622,9 @@ def reproduce(
     tune_trials: int = typer.Option(
         50, "--tune-trials", min=1, help="Trials per controller with --tuned."
     ),
-    workers: int | None = _workers_option("Worker processes of the tuning."),
+    workers: int | None = _workers_option(
+        "Worker processes of the runs and of the tuning (default: all CPUs)."
+    ),
 ):
     """Run the paper's experiment (Section 4) and write Tables 1 and 2, the figures and a report."""
     if not math.isfinite(duration) or duration <= 0:
@@ -636,8 +639,10 @@ def reproduce(
     kwargs: dict[str, Any] = {"duration": duration, "progress": progress}
     if "seed" in inspect.signature(_reproduce).parameters:
         kwargs["seed"] = seed
+    if "workers" in inspect.signature(_reproduce).parameters:
+        kwargs["workers"] = workers if workers is not None else (os.cpu_count() or 1)
     if tuned:
-        kwargs.update(tuned_trials=tune_trials, workers=workers)
+        kwargs.update(tuned_trials=tune_trials)
     report = _reproduce(folder, **kwargs) or {}
     files = report.get("files", [])
     n_records = sum(Path(p).parent.name == "runs" for p in files)

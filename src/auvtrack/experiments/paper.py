@@ -156,8 +156,10 @@ def reproduce(
         table beside Table 1 (:mod:`auvtrack.experiments.tuned`).
     workers : int, optional
         Worker processes of the runs (:class:`~.pool.RunPool`: the runs are independent,
-        each record is written as its run finishes) and of the tuning; default all CPUs.
-        1 runs everything in this process, one run after another.
+        each record is written as its run finishes) and of the tuning. Default: the runs
+        one after another in this process, the tuning on all CPUs. The workers are
+        spawned and import the caller's main module, so a script that asks for more than
+        one needs ``if __name__ == "__main__":``; ``auvtrack reproduce`` uses all CPUs.
 
     Returns
     -------
@@ -228,7 +230,9 @@ def _reproduce(
         res = {runs[i].name: got[i][1] for i in sorted(got) if runs[i].group in _FIGURE_GROUPS}
         return recs, {k: v for k, v in res.items() if v is not None}
 
-    with RunPool(workers, duration=duration, seed=seed, t0=t0) as pool:
+    # one worker unless asked: a spawned worker re-imports the caller's main module, which
+    # breaks the pool from a script without a main guard (the CLI asks for all CPUs)
+    with RunPool(workers or 1, duration=duration, seed=seed, t0=t0) as pool:
 
         def run_extra(spec):
             # a run the closer reading asks for counts on the bar like the others: the bar
