@@ -1,8 +1,10 @@
-"""Helpers of the subprocess tests: descendants of a process, read from /proc (or psutil)."""
+"""Helpers of the subprocess tests: descendants of a process, read from /proc (or psutil),
+and what a subprocess needs to be stopped by a signal as a user's command is."""
 
 from __future__ import annotations
 
 import os
+import signal
 import time
 
 try:
@@ -15,6 +17,16 @@ HANG_GUARD = 1800.0
 
 Every wait returns on an event it observes (a line in a log, a file, the process's exit), so a
 loaded machine makes a test slower, never red; a cold compile under load stays far below it."""
+
+
+def default_sigint() -> None:
+    """``preexec_fn`` of a subprocess that a test sends SIGINT: SIGINT's default action, so
+    that Python installs its KeyboardInterrupt handler at start-up.
+
+    A test run started in the background of a shell without job control (``cmd &`` in a
+    script) inherits SIGINT ignored, and Python keeps a SIGINT ignored at its start ignored:
+    the command under test would never see the Ctrl-C the test sends, and finish instead."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def children(pid: int) -> list[int]:

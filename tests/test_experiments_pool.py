@@ -10,9 +10,9 @@ import subprocess
 import sys
 import textwrap
 import time
-from pathlib import Path
 
 import pytest
+from proc_tools import alive, children, default_sigint
 
 from auvtrack.experiments.pool import RunPool
 from auvtrack.experiments.runs import RUNS
@@ -56,22 +56,6 @@ def test_a_worker_count_must_be_positive():
         RunPool(0, **ARGS)
 
 
-def _children(pid: int) -> list[int]:
-    out = []
-    for task in Path(f"/proc/{pid}/task").iterdir():
-        text = (task / "children").read_text().split()
-        out += [int(c) for c in text]
-    return out
-
-
-def _alive(pid: int) -> bool:
-    try:
-        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except OSError:
-        return False
-    return state != "Z"
-
-
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT])
 def test_a_killed_reproduction_leaves_the_finished_records(tmp_path, sig):
@@ -91,14 +75,16 @@ def test_a_killed_reproduction_leaves_the_finished_records(tmp_path, sig):
         )
     )
     out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, str(script), str(out)], env=os.environ.copy())
+    proc = subprocess.Popen(
+        [sys.executable, str(script), str(out)], env=os.environ.copy(), preexec_fn=default_sigint
+    )
     try:
         deadline = time.monotonic() + 300  # a guard only: the test waits for files
         while len(list((out / "runs").glob("*.json"))) < 3:
             assert proc.poll() is None, "the reproduction ended before it was killed"
             assert time.monotonic() < deadline, "no three records in 300 s"
             time.sleep(0.05)
-        workers = _children(proc.pid)
+        workers = children(proc.pid)
         assert len(workers) >= 2
         proc.send_signal(sig)
         assert proc.wait(timeout=60) != 0
@@ -118,6 +104,6 @@ def test_a_killed_reproduction_leaves_the_finished_records(tmp_path, sig):
         assert not list((out / "runs").glob(".*.tmp"))
     # the worker processes end with the reproduction (PR_SET_PDEATHSIG on a kill)
     deadline = time.monotonic() + 60
-    while any(_alive(w) for w in workers):
+    while any(alive(w) for w in workers):
         assert time.monotonic() < deadline, "worker processes outlived the reproduction"
         time.sleep(0.05)

@@ -14,7 +14,7 @@ import threading
 import time
 
 import pytest
-from proc_tools import HANG_GUARD, study_trials
+from proc_tools import HANG_GUARD, default_sigint, study_trials
 
 from auvtrack import ConfigError
 from auvtrack.campaign import parse_campaign, run_campaign
@@ -215,7 +215,14 @@ def _signalled(argv: list[str], begun, sig, stdout=subprocess.PIPE) -> tuple[sub
     """Start ``argv``, wait for ``begun(proc)`` (an event it shows), send ``sig``: the ended
     process and its stderr. ``stdout`` DEVNULL where nothing reads it until the end (a
     full pipe would stop the process before its event)."""
-    proc = subprocess.Popen(argv, env=_env(), stdout=stdout, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        argv,
+        env=_env(),
+        stdout=stdout,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=default_sigint,
+    )
     try:
         begun(proc)
         proc.send_signal(sig)

@@ -251,7 +251,7 @@ def test_a_signal_says_what_finished_and_resume_finishes(tmp_path, sig, code):
     import re
     import signal
 
-    from proc_tools import alive, children, wait_for
+    from proc_tools import alive, children, default_sigint, wait_for
 
     cfg = tmp_path / "noise.toml"
     # 400 cases of 90 s: the signal goes out as the first is recorded, 399 still to run
@@ -259,7 +259,7 @@ def test_a_signal_says_what_finished_and_resume_finishes(tmp_path, sig, code):
     out = tmp_path / "out"
     args = ["sweep", str(cfg), "--seeds", "0-399", "-j", "2", "--out", str(out)]
     # its own session: SIGINT goes to the whole group, as Ctrl-C in a terminal does
-    proc = _cli(*args, start_new_session=True)
+    proc = _cli(*args, start_new_session=True, preexec_fn=default_sigint)
     jsonl = out / "cases.jsonl"
     recorded = lambda: jsonl.exists() and jsonl.stat().st_size > 0  # noqa: E731
     wait_for(lambda: recorded() or proc.poll() is not None, math.inf)
