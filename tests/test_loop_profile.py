@@ -32,15 +32,23 @@ def test_ideal_is_a_config_without_loop():
     assert np.array_equal(a.eta, b.eta) and np.array_equal(a.tau_cmd, b.tau_cmd)
 
 
+def _assert_filled(cfg, pose_values, velocity_values):
+    """A profile's fill: 20 Hz control, each group's (rate, delay, noise_std), 0.1 s lag."""
+    assert cfg.controller.options["sample_time"] == 0.05
+    for group, (rate, delay, noise) in (
+        (cfg.measurement.pose, pose_values),
+        (cfg.measurement.velocity, velocity_values),
+    ):
+        assert (group.rate, group.delay) == (rate, delay)
+        assert group.noise_std == noise
+    assert cfg.actuators.time_constant == [0.1, 0.1, 0.1]
+
+
 def test_realistic_resolves_to_the_documented_values():
     cfg = _realistic()
-    assert cfg.controller.options["sample_time"] == 0.05
-    pose, vel = cfg.measurement.pose, cfg.measurement.velocity
-    assert (pose.rate, pose.delay) == (5.0, 0.15)
-    assert pose.noise_std == [0.1, 0.1, math.radians(0.5)]
-    assert (vel.rate, vel.delay) == (5.0, 0.0)
-    assert vel.noise_std == [0.01, 0.01, math.radians(0.1)]
-    assert cfg.actuators.time_constant == [0.1, 0.1, 0.1]
+    _assert_filled(
+        cfg, (5.0, 0.15, [0.1, 0.1, math.radians(0.5)]), (5.0, 0.0, [0.01, 0.01, math.radians(0.1)])
+    )
     assert cfg.actuators.rate_limit == pytest.approx([800.0, 800.0, 50.0])  # tau_max / 0.1 s
     assert cfg.simulation.name.endswith("+realistic")
     sc = build(cfg)
@@ -51,14 +59,12 @@ def test_realistic_resolves_to_the_documented_values():
 
 def test_basin_resolves_to_motion_capture_and_the_realistic_thrusters():
     cfg = parse_config({**SHORT, "loop": {"profile": "basin"}, "vehicle": {"preset": "cybership2"}})
-    assert cfg.controller.options["sample_time"] == 0.05
-    pose, vel = cfg.measurement.pose, cfg.measurement.velocity
-    assert (pose.rate, pose.delay) == (50.0, 0.02)
-    assert pose.noise_std == [0.002, 0.002, math.radians(0.1)]
-    assert (vel.rate, vel.delay) == (50.0, 0.02)
-    assert vel.noise_std == [0.005, 0.005, math.radians(0.5)]
     # the thrusters are the realistic profile's, from CyberShip II's limits (2, 1.5, 1.5)
-    assert cfg.actuators.time_constant == [0.1, 0.1, 0.1]
+    _assert_filled(
+        cfg,
+        (50.0, 0.02, [0.002, 0.002, math.radians(0.1)]),
+        (50.0, 0.02, [0.005, 0.005, math.radians(0.5)]),
+    )
     assert cfg.actuators.rate_limit == pytest.approx([20.0, 15.0, 15.0])
     assert cfg.simulation.name.endswith("+basin")
     # a key the config writes keeps its value
